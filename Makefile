@@ -1,0 +1,43 @@
+# Every CI command has a local twin here. `make demo` and `make test` work on a fresh clone.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+PIP    := $(PY) -m pip
+STAMP  := $(VENV)/.installed
+TESTSTAMP := $(VENV)/.installed-test
+
+export VTK_DEFAULT_OPENGL_WINDOW ?= vtkEGLRenderWindow
+export MPLBACKEND ?= Agg
+
+.PHONY: demo test test-all bench install install-test clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install --quiet --upgrade pip
+
+$(STAMP): pyproject.toml | $(PY)
+	$(PIP) install --quiet -e ".[viz,progress]"
+	touch $@
+
+$(TESTSTAMP): pyproject.toml | $(PY)
+	$(PIP) install --quiet -e ".[all]"
+	touch $@ $(STAMP)
+
+install: $(STAMP)
+install-test: $(TESTSTAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/phasefront demo --out out/demo
+
+test: $(TESTSTAMP)
+	$(PY) -m pytest
+
+test-all: $(TESTSTAMP)
+	$(PY) -m pytest --runslow
+
+bench: $(TESTSTAMP)
+	$(PIP) install --quiet -e ".[all,bench]"
+	$(PY) benchmarks/run_all.py
+
+clean:
+	rm -rf out .pytest_cache build src/*.egg-info

@@ -1,0 +1,261 @@
+"""The energy contract: φ(λ) per unit reference volume, its derivatives, sums and scaling.
+
+An energy is an object with vectorised ``phi``, ``dphi``, ``d2phi`` (J/m³ = Pa) over numpy arrays
+of stretch ``λ = ρ0/ρ`` (dimensionless; ``λ < 1`` is compaction) and a ``domain = (lam_min,
+lam_max)`` where it is defined. The pressure is ``p = −dφ/dλ`` (Pa, positive in compression).
+
+Parameters of a family may be arrays: the energy is then a *batch* whose shape is
+``batch_shape`` and ``phi(lam)`` broadcasts ``lam`` against the parameters with numpy rules, so a
+grid of stretches ``lam[:, None]`` against a batch of shape ``(B,)`` gives ``(n, B)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["Energy", "Sum", "Scaled", "DerivativeCheck", "as_array"]
+
+FloatArray = NDArray[np.float64]
+
+
+def as_array(x: ArrayLike) -> FloatArray:
+    """Return ``x`` as a float64 array (no copy when it already is one)."""
+    return np.asarray(x, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class DerivativeCheck:
+    """Outcome of :meth:`Energy.check_derivatives`.
+
+    Attributes
+    ----------
+    dphi_error, d2phi_error
+        Largest deviation of the analytic derivative from a high-order finite difference of the
+        level below, relative to the largest magnitude of that derivative over the samples.
+    """
+
+    dphi_error: float
+    d2phi_error: float
+
+    @property
+    def max_error(self) -> float:
+        """The larger of the two relative errors."""
+        return max(self.dphi_error, self.d2phi_error)
+
+
+class Energy:
+    """Base class of every stored-energy model φ(λ).
+
+    Subclasses implement :meth:`phi`, :meth:`dphi`, :meth:`d2phi` and provide ``domain``.
+    ``energy_a + energy_b`` and ``scalar * energy`` build new energies.
+    """
+
+    #: Name used in scene files (``material.energy.model``); ``None`` for composites.
+    model: str | None = None
+
+    @property
+    def domain(self) -> tuple[float, float]:  # pragma: no cover - overridden
+        """Stretches ``(lam_min, lam_max)`` over which φ is defined."""
+        raise NotImplementedError
+
+    def phi(self, lam: ArrayLike) -> FloatArray:  # pragma: no cover - overridden
+        """Energy per unit reference volume φ(λ), Pa."""
+        raise NotImplementedError
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:  # pragma: no cover - overridden
+        """Nominal stress φ'(λ) = −p, Pa."""
+        raise NotImplementedError
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:  # pragma: no cover - overridden
+        """Tangent modulus φ''(λ), Pa."""
+        raise NotImplementedError
+
+    # -- derived quantities -------------------------------------------------------------
+    def pressure(self, lam: ArrayLike) -> FloatArray:
+        """Pressure ``p = −φ'(λ)``, Pa (positive in compression)."""
+        return -self.dphi(lam)
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Broadcast shape of the array-valued parameters; ``()`` for a single energy."""
+        shapes = [np.shape(v) for v in self._parameters().values() if not isinstance(v, Energy)]
+        return tuple(np.broadcast_shapes(*shapes)) if shapes else ()
+
+    def _parameters(self) -> dict[str, Any]:
+        """Numeric parameters of this energy, by name (dataclass fields by default)."""
+        try:
+            return {f.name: getattr(self, f.name) for f in fields(self)}  # type: ignore[arg-type]
+        except TypeError:
+            return {}
+
+    def split_dissipation(self) -> tuple[Energy, FloatArray | float]:
+        """Split φ into a stored part and a rate-independent resistance ``p_f`` (Pa).
+
+        The inter-particle friction term ``φ_f = p_f (1 − λ)`` is dissipation: solvers that treat
+        it so use the stored part and apply ``p_f`` only while the material compacts
+        (physics.md §8). Energies without such a term return ``(self, 0.0)``.
+        """
+        return self, 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """Scene-file table of this energy: ``{"model": ..., **parameters}``."""
+        if self.model is None:
+            raise TypeError(f"{type(self).__name__} has no scene-file form")
+        out: dict[str, Any] = {"model": self.model}
+        for key, value in self._parameters().items():
+            if value is None:
+                continue
+            arr = np.asarray(value)
+            out[key] = arr.tolist() if arr.ndim else float(arr) if arr.dtype.kind == "f" else value
+        return out
+
+    def take(self, index: int | tuple[int, ...]) -> Energy:
+        """The single energy at ``index`` of a batch (parameters indexed, shapes broadcast)."""
+        shape = self.batch_shape
+        params = {}
+        for key, value in self._parameters().items():
+            if isinstance(value, Energy):
+                params[key] = value.take(index)
+            elif value is None or isinstance(value, (str, bool)) or np.ndim(value) == 0:
+                params[key] = value
+            else:
+                params[key] = float(np.broadcast_to(value, shape)[index])
+        return type(self)(**params)
+
+    def check_derivatives(self, lam: ArrayLike | None = None) -> DerivativeCheck:
+        """Compare ``dphi`` and ``d2phi`` with 4th-order central differences of the level below.
+
+        The step is ``1e-3`` of the domain width; the finite-difference error is then
+        ~1e-10 relative for smooth energies. Samples default to 201 points inside the domain.
+        Kinked energies should be checked away from their kink.
+        """
+        lo, hi = self.domain
+        if lam is None:
+            lam = np.linspace(lo, hi, 203)[1:-1]
+        lam = as_array(lam)
+        h = 1e-3 * (hi - lo)
+        lam = np.clip(lam, lo + 2 * h, hi - 2 * h)
+        shape = (-1,) + (1,) * len(self.batch_shape)
+        x = lam.reshape(shape)
+
+        def fd(f: Any) -> FloatArray:
+            return (f(x - 2 * h) - 8 * f(x - h) + 8 * f(x + h) - f(x + 2 * h)) / (12 * h)
+
+        def rel(a: FloatArray, b: FloatArray) -> float:
+            scale = float(np.max(np.abs(b))) or 1.0
+            return float(np.max(np.abs(a - b)) / scale)
+
+        return DerivativeCheck(rel(fd(self.phi), self.dphi(x)), rel(fd(self.dphi), self.d2phi(x)))
+
+    # -- algebra ----------------------------------------------------------------------------
+    def __add__(self, other: Energy) -> Energy:
+        if not isinstance(other, Energy):
+            return NotImplemented
+        return Sum((self, other))
+
+    def __mul__(self, factor: ArrayLike) -> Energy:
+        if isinstance(factor, Energy):
+            return NotImplemented
+        return Scaled(self, as_array(factor))
+
+    __rmul__ = __mul__
+
+
+class Sum(Energy):
+    """``φ = Σ φ_k``: a sum of energies (domains intersected, batches broadcast)."""
+
+    def __init__(self, terms: tuple[Energy, ...]) -> None:
+        flat: list[Energy] = []
+        for term in terms:
+            flat.extend(term.terms if isinstance(term, Sum) else (term,))
+        if not flat:
+            raise ValueError("Sum needs at least one energy")
+        self.terms: tuple[Energy, ...] = tuple(flat)
+
+    def __repr__(self) -> str:
+        return " + ".join(repr(t) for t in self.terms)
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        lo = max(t.domain[0] for t in self.terms)
+        hi = min(t.domain[1] for t in self.terms)
+        if not lo < hi:
+            raise ValueError(f"the terms of this sum have disjoint domains ({lo} ≥ {hi})")
+        return (lo, hi)
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        return tuple(np.broadcast_shapes(*(t.batch_shape for t in self.terms)))
+
+    def phi(self, lam: ArrayLike) -> FloatArray:
+        return sum((t.phi(lam) for t in self.terms[1:]), self.terms[0].phi(lam))
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:
+        return sum((t.dphi(lam) for t in self.terms[1:]), self.terms[0].dphi(lam))
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:
+        return sum((t.d2phi(lam) for t in self.terms[1:]), self.terms[0].d2phi(lam))
+
+    def split_dissipation(self) -> tuple[Energy, FloatArray | float]:
+        stored: list[Energy] = []
+        p_f: FloatArray | float = 0.0
+        for term in self.terms:
+            part, resistance = term.split_dissipation()
+            p_f = p_f + resistance
+            if part is not None:
+                stored.append(part)
+        if not stored:
+            raise ValueError("an energy made only of dissipation has no stored part")
+        return (stored[0] if len(stored) == 1 else Sum(tuple(stored))), p_f
+
+    def take(self, index: int | tuple[int, ...]) -> Energy:
+        return Sum(tuple(t.take(index) if t.batch_shape else t for t in self.terms))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"model": "sum", "terms": [t.to_dict() for t in self.terms]}
+
+
+class Scaled(Energy):
+    """``φ = a · φ_0``: an energy scaled by a positive factor (scalar or array)."""
+
+    def __init__(self, base: Energy, factor: FloatArray) -> None:
+        if not np.all(np.isfinite(factor)) or np.any(factor <= 0):
+            raise ValueError(f"an energy can only be scaled by finite factors > 0, got {factor}")
+        self.base = base
+        self.factor = factor
+
+    def __repr__(self) -> str:
+        return f"{self.factor!r} * {self.base!r}"
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return self.base.domain
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        return tuple(np.broadcast_shapes(self.base.batch_shape, self.factor.shape))
+
+    def phi(self, lam: ArrayLike) -> FloatArray:
+        return self.factor * self.base.phi(lam)
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:
+        return self.factor * self.base.dphi(lam)
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:
+        return self.factor * self.base.d2phi(lam)
+
+    def split_dissipation(self) -> tuple[Energy, FloatArray | float]:
+        part, p_f = self.base.split_dissipation()
+        return Scaled(part, self.factor), self.factor * p_f if np.any(p_f) else 0.0
+
+    def take(self, index: int | tuple[int, ...]) -> Energy:
+        f = np.broadcast_to(self.factor, self.batch_shape)[index]
+        base = self.base.take(index) if self.base.batch_shape else self.base
+        return Scaled(base, as_array(f))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"model": "scaled", "factor": self.factor.tolist(), "energy": self.base.to_dict()}

@@ -1,0 +1,214 @@
+"""The paper's energy of a ring-forming aggregate: ``φ = φ_t + φ_b + φ_f`` (Fig. 3e).
+
+- ``φ_t`` (:class:`RingTangent`): the convex *tangent* response of the rings before they buckle,
+  stiffening toward close packing ``λ_c``:
+  ``φ_t = E_t (1 − λ_c)² [x − 1 − ln x]``, ``x = (λ − λ_c)/(1 − λ_c)``, so ``p_t(λ) = E_t (1 −
+  λ_c)(1/x − 1)`` vanishes at ``λ = 1`` and diverges at ``λ_c``; ``E_t`` is the initial modulus.
+- ``φ_b`` (:class:`RingBuckling` relaxation, :class:`BucklingRelaxation`): the energy released by
+  snap-through buckling of the rings, a smooth step of depth ``W_b`` centred at ``λ_b`` of width
+  ``w_b``: ``φ_b = −W_b/2 (1 + tanh((λ_b − λ)/w_b))``. It makes φ nonconvex.
+- ``φ_f`` (:class:`FrictionWork`): the work dissipated by inter-particle friction, a constant
+  resistance ``p_f``: ``φ_f = p_f (1 − λ)``. It shifts the transformation pressure by ``p_f``
+  and leaves ``λ_L``, ``λ_H`` unchanged; with ``p_f = 0`` the defaults give ``p_t ≈ 0``, the
+  paper's point that ``p_t ≠ 0`` comes from friction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .base import Energy, FloatArray, Sum, as_array
+
+__all__ = ["RingTangent", "BucklingRelaxation", "FrictionWork", "RingBuckling"]
+
+
+@dataclass(frozen=True, eq=False)
+class RingTangent(Energy):
+    """Convex tangent response of the rings, ``φ_t`` (see module docstring).
+
+    Parameters
+    ----------
+    E_t
+        Initial (λ = 1) modulus of the open aggregate, Pa.
+    lam_c
+        Stretch of close packing, ``0 < λ_c < 1`` (ρ0/ρ_max).
+    """
+
+    E_t: ArrayLike = 60e3
+    lam_c: ArrayLike = 0.62
+
+    model = "ring_tangent"
+
+    def __post_init__(self) -> None:
+        if not np.all(as_array(self.E_t) > 0):
+            raise ValueError(f"RingTangent.E_t must be > 0, got {self.E_t}")
+        lc = as_array(self.lam_c)
+        if not (np.all(lc > 0) and np.all(lc < 1)):
+            raise ValueError(f"RingTangent.lam_c must lie in (0, 1), got {self.lam_c}")
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        lc = float(np.max(self.lam_c))
+        return (lc + 0.02 * (1 - lc), 1.5)
+
+    def _x(self, lam: ArrayLike) -> FloatArray:
+        return (as_array(lam) - self.lam_c) / (1 - as_array(self.lam_c))
+
+    def phi(self, lam: ArrayLike) -> FloatArray:
+        x = self._x(lam)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return as_array(self.E_t) * (1 - as_array(self.lam_c)) ** 2 * (x - 1 - np.log(x))
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:
+        x = self._x(lam)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return as_array(self.E_t) * (1 - as_array(self.lam_c)) * (1 - 1 / x)
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:
+        x = self._x(lam)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return as_array(self.E_t) / x**2
+
+
+@dataclass(frozen=True, eq=False)
+class BucklingRelaxation(Energy):
+    """Energy released by snap-through buckling of rings, ``φ_b`` (see module docstring).
+
+    Parameters
+    ----------
+    W_b
+        Depth of the relaxation, Pa (J/m³).
+    lam_b
+        Stretch at which half of the rings have buckled.
+    w_b
+        Width of the buckling range in stretch.
+    """
+
+    W_b: ArrayLike = 1.2e3
+    lam_b: ArrayLike = 0.86
+    w_b: ArrayLike = 0.03
+
+    model = "buckling"
+
+    def __post_init__(self) -> None:
+        if not (np.all(as_array(self.W_b) >= 0) and np.all(as_array(self.w_b) > 0)):
+            raise ValueError(f"BucklingRelaxation needs W_b ≥ 0 and w_b > 0, got {self}")
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return (1e-3, 10.0)
+
+    def _z(self, lam: ArrayLike) -> FloatArray:
+        return (as_array(self.lam_b) - as_array(lam)) / as_array(self.w_b)
+
+    def phi(self, lam: ArrayLike) -> FloatArray:
+        return -0.5 * as_array(self.W_b) * (1 + np.tanh(self._z(lam)))
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:
+        t = np.tanh(self._z(lam))
+        return 0.5 * as_array(self.W_b) / as_array(self.w_b) * (1 - t**2)
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:
+        t = np.tanh(self._z(lam))
+        return as_array(self.W_b) / as_array(self.w_b) ** 2 * t * (1 - t**2)
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionWork(Energy):
+    """Work of inter-particle friction ``φ_f = p_f (1 − λ)``: a resistance ``p_f`` (Pa).
+
+    In monotone compaction it acts as the energy term of the paper; solvers treat it as
+    rate-independent dissipation acting only while the material compacts (physics.md §8).
+    """
+
+    p_f: ArrayLike = 2.0e3
+
+    model = "friction"
+
+    def __post_init__(self) -> None:
+        if not (np.all(np.isfinite(self.p_f)) and np.all(as_array(self.p_f) >= 0)):
+            raise ValueError(f"FrictionWork.p_f must be finite and ≥ 0, got {self.p_f}")
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return (0.0, np.inf)
+
+    def phi(self, lam: ArrayLike) -> FloatArray:
+        return as_array(self.p_f) * (1 - as_array(lam))
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:
+        return -as_array(self.p_f) + 0 * as_array(lam)
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:
+        return 0 * as_array(self.p_f) + 0 * as_array(lam)
+
+    def split_dissipation(self) -> tuple[Energy | None, FloatArray | float]:  # type: ignore[override]
+        return None, as_array(self.p_f)
+
+
+@dataclass(frozen=True, eq=False)
+class RingBuckling(Energy):
+    """The paper's ``φ = φ_t + φ_b + φ_f`` for a wet-glass-bead aggregate (SI units).
+
+    Defaults describe a plausible version of the paper's experiment: monosized wet glass beads
+    poured into an open packing (solid fraction ≈ 0.38, so ρ0 ≈ 950 kg/m³ with ρ_s = 2500
+    kg/m³), close packing at solid fraction ≈ 0.61 (``λ_c = 0.62``), an initial modulus of 60 kPa,
+    rings that buckle around 14 % compaction releasing 1.2 kJ/m³, and a frictional resistance of
+    2 kPa, giving ``p_t`` ≈ 2 kPa (kPa range), ``λ_L`` ≈ 0.93 and ``λ_H`` ≈ 0.77 (see
+    :func:`phasefront.maxwell` for exact values).
+
+    Parameters
+    ----------
+    E_t, lam_c
+        Tangent response (:class:`RingTangent`).
+    W_b, lam_b, w_b
+        Buckling relaxation (:class:`BucklingRelaxation`).
+    p_f
+        Frictional resistance (:class:`FrictionWork`), Pa.
+    """
+
+    E_t: ArrayLike = 60e3
+    lam_c: ArrayLike = 0.62
+    W_b: ArrayLike = 1.2e3
+    lam_b: ArrayLike = 0.86
+    w_b: ArrayLike = 0.03
+    p_f: ArrayLike = 2.0e3
+
+    model = "ring_buckling"
+
+    @property
+    def tangent(self) -> RingTangent:
+        """The tangent part ``φ_t``."""
+        return RingTangent(self.E_t, self.lam_c)
+
+    @property
+    def buckling(self) -> BucklingRelaxation:
+        """The buckling relaxation ``φ_b``."""
+        return BucklingRelaxation(self.W_b, self.lam_b, self.w_b)
+
+    @property
+    def friction(self) -> FrictionWork:
+        """The friction work ``φ_f``."""
+        return FrictionWork(self.p_f)
+
+    def __post_init__(self) -> None:
+        self.tangent, self.buckling, self.friction  # validate each part
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return self.tangent.domain
+
+    def phi(self, lam: ArrayLike) -> FloatArray:
+        return self.tangent.phi(lam) + self.buckling.phi(lam) + self.friction.phi(lam)
+
+    def dphi(self, lam: ArrayLike) -> FloatArray:
+        return self.tangent.dphi(lam) + self.buckling.dphi(lam) + self.friction.dphi(lam)
+
+    def d2phi(self, lam: ArrayLike) -> FloatArray:
+        return self.tangent.d2phi(lam) + self.buckling.d2phi(lam)
+
+    def split_dissipation(self) -> tuple[Energy, FloatArray | float]:
+        return Sum((self.tangent, self.buckling)), as_array(self.p_f)
