@@ -1,0 +1,1 @@
+"""Loading: ram protocols (what the ram prescribes in time) and wall friction laws."""

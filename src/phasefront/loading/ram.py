@@ -1,0 +1,115 @@
+"""Ram protocols: the prescribed ram displacement or pressure as a function of time.
+
+- :class:`RamVelocity`: ``d(t) = v t`` up to the stroke, then the run ends.
+- :class:`RamHistory`: piecewise-linear ``d(t)`` from ``[[t, d], ...]`` (unloading where d falls).
+- :class:`RamPressure`: constant ``p`` or piecewise-linear ``p(t)`` from ``[[t, p], ...]``.
+
+Each gives :meth:`control` at a time (a :class:`~phasefront.stepping.model.Control`), the run's
+``end_time`` and its ``breakpoints`` (times the driver must hit exactly).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..stepping.model import Control
+
+__all__ = ["RamVelocity", "RamHistory", "RamPressure", "RamProtocol", "ram_from_scene"]
+
+
+@dataclass(frozen=True)
+class RamVelocity:
+    """Constant ram speed ``v`` (m/s) from ``d0`` (m) over ``stroke`` (m)."""
+
+    velocity: float
+    stroke: float
+    d0: float = 0.0
+
+    @property
+    def end_time(self) -> float:
+        return (self.stroke - self.d0) / self.velocity
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.end_time,)
+
+    def control(self, t: float) -> Control:
+        return Control("displacement", self.d0 + self.velocity * t, self.velocity)
+
+
+@dataclass(frozen=True)
+class RamHistory:
+    """Piecewise-linear ram displacement ``d(t)`` through ``times`` (s) and ``values`` (m)."""
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+
+    @property
+    def end_time(self) -> float:
+        return self.times[-1]
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.times[1:])
+
+    def control(self, t: float) -> Control:
+        return Control("displacement", *_interp(t, self.times, self.values))
+
+
+@dataclass(frozen=True)
+class RamPressure:
+    """Prescribed ram pressure: piecewise linear through ``times`` (s), ``values`` (Pa)."""
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+
+    @property
+    def end_time(self) -> float:
+        return self.times[-1]
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.times[1:])
+
+    def control(self, t: float) -> Control:
+        return Control("pressure", *_interp(t, self.times, self.values))
+
+
+RamProtocol = RamVelocity | RamHistory | RamPressure
+
+
+def _interp(t: float, times: tuple[float, ...], values: tuple[float, ...]) -> tuple[float, float]:
+    """Value and slope of the piecewise-linear function at ``t`` (slope of the segment ending
+    at or after ``t``; constant beyond the ends)."""
+    ts = np.asarray(times)
+    vs = np.asarray(values)
+    if t <= ts[0]:
+        return float(vs[0]), 0.0
+    if t >= ts[-1]:
+        return float(vs[-1]), 0.0
+    i = int(np.searchsorted(ts, t, side="left")) - 1
+    i = max(i, 0)
+    slope = (vs[i + 1] - vs[i]) / (ts[i + 1] - ts[i])
+    return float(vs[i] + slope * (t - ts[i])), float(slope)
+
+
+def ram_from_scene(ram: object, default_stroke: float, d0: float = 0.0) -> RamProtocol:
+    """Build the protocol of a scene's ``[ram]`` section (see :class:`phasefront.scenes.Ram`).
+
+    ``default_stroke`` (m) is used when a velocity is given without a stroke; ``d0`` (m) is the
+    ram displacement of the initial state (non-zero for a Maxwell start).
+    """
+    mode = ram.mode  # type: ignore[attr-defined]
+    if mode == "velocity":
+        v = ram.velocity if ram.velocity is not None else ram.DEFAULT_VELOCITY  # type: ignore[attr-defined]
+        stroke = ram.stroke if ram.stroke is not None else default_stroke  # type: ignore[attr-defined]
+        return RamVelocity(float(v), float(stroke), float(d0))
+    if mode == "history":
+        rows = ram.history  # type: ignore[attr-defined]
+        return RamHistory(tuple(r[0] for r in rows), tuple(r[1] for r in rows))
+    p = ram.pressure  # type: ignore[attr-defined]
+    if isinstance(p, list):
+        return RamPressure(tuple(r[0] for r in p), tuple(r[1] for r in p))
+    return RamPressure((0.0, float(ram.duration)), (float(p), float(p)))  # type: ignore[attr-defined]

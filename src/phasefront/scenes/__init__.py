@@ -1,0 +1,7 @@
+"""Scenes: validated run descriptions, TOML ⇄ dataclasses (see :class:`Scene`)."""
+
+from .scene import Scene
+from .sections import SECTIONS, Geometry, Heterogeneity, Initial, Material, Numerics, Output, Ram, Walls
+
+__all__ = ["Scene", "SECTIONS", "Geometry", "Material", "Walls", "Ram", "Initial", "Heterogeneity",
+           "Numerics", "Output"]

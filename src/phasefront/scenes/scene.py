@@ -1,0 +1,141 @@
+"""``Scene``: a complete, validated description of one run (TOML ⇄ dataclasses).
+
+``Scene.from_dict`` / ``Scene.from_toml`` validate every key and raise
+:class:`~phasefront.errors.SceneError` (a ``ValueError``) naming it; ``to_dict`` / ``to_toml``
+write it back so that ``from_toml(to_toml(s)) == s``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import SceneError
+from .fields import section_from_dict, section_to_dict
+from .sections import (SECTIONS, Geometry, Heterogeneity, Initial, Material, Numerics, Output,
+                       Ram, Walls)
+
+__all__ = ["Scene"]
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A run: geometry, material, walls, ram, initial state, heterogeneity, numerics, output."""
+
+    geometry: Geometry = field(default_factory=Geometry)
+    material: Material = field(default_factory=Material)
+    walls: Walls = field(default_factory=Walls)
+    ram: Ram = field(default_factory=Ram)
+    initial: Initial = field(default_factory=Initial)
+    heterogeneity: Heterogeneity = field(default_factory=Heterogeneity)
+    numerics: Numerics = field(default_factory=Numerics)
+    output: Output = field(default_factory=Output)
+
+    def __post_init__(self) -> None:
+        from ..energy import Energy, from_dict
+
+        if not isinstance(self.material.energy, Energy):
+            object.__setattr__(self, "material", dataclasses.replace(
+                self.material, energy=from_dict(self.material.energy, "material.energy")))
+        self.ram.check()
+        g = self.geometry
+        if g.kind == "mesh" and g.mesh is None:
+            raise SceneError("geometry.mesh", "required with geometry.kind = 'mesh'")
+        if g.kind == "cell" and (g.width is None or g.thickness is None):
+            missing = "geometry.width" if g.width is None else "geometry.thickness"
+            raise SceneError(missing, "required with geometry.kind = 'cell'")
+        if g.kind == "die" and g.diameter is None:
+            raise SceneError("geometry.diameter", "required with geometry.kind = 'die'")
+        if g.diameter is not None and (g.width is not None or g.thickness is not None):
+            raise SceneError("geometry.diameter", "give either a diameter (round) or width and "
+                             "thickness (rectangular), not both")
+        if g.kind == "column" and self.walls.friction > 0 and g.diameter is None and (
+                g.width is None or g.thickness is None):
+            raise SceneError("walls.friction", "wall friction needs the cross-section: "
+                             "geometry.diameter, or geometry.width and geometry.thickness")
+        if self.ram.stroke is not None and self.ram.stroke >= g.height:
+            raise SceneError("ram.stroke", f"must be shorter than geometry.height = {g.height} m "
+                             f"(the column cannot compact to zero length), got {self.ram.stroke}")
+        if self.ram.history is not None:
+            d_max = max(row[1] for row in self.ram.history)
+            if d_max >= g.height:
+                raise SceneError("ram.history", f"displacement {d_max} m reaches geometry.height = "
+                                 f"{g.height} m")
+        if self.initial.seed >= g.height:
+            raise SceneError("initial.seed", f"must be thinner than geometry.height = {g.height} m")
+
+    # -- construction -----------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, table: dict[str, Any]) -> Scene:
+        """Build and validate a scene from nested tables (as read from TOML)."""
+        if not isinstance(table, dict):
+            raise SceneError("", f"a scene must be a table of sections, got {type(table).__name__}")
+        unknown = [k for k in table if k not in SECTIONS]
+        if unknown:
+            raise SceneError(unknown[0], f"unknown section; allowed: {', '.join(SECTIONS)}")
+        return cls(**{name: section_from_dict(sec, table.get(name), name)
+                      for name, sec in SECTIONS.items()})
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Scene:
+        """Read and validate a TOML scene file."""
+        path = Path(path)
+        try:
+            with path.open("rb") as fh:
+                table = tomllib.load(fh)
+        except FileNotFoundError:
+            raise SceneError("", f"scene file not found: {path}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise SceneError("", f"{path}: not valid TOML: {exc}") from None
+        return cls.from_dict(table)
+
+    # -- serialisation ----------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Nested plain tables (the energy as its ``{model = ...}`` table)."""
+        out: dict[str, Any] = {}
+        for name in SECTIONS:
+            table = section_to_dict(getattr(self, name))
+            if name == "material":
+                try:
+                    table["energy"] = self.material.energy.to_dict()
+                except TypeError as exc:
+                    raise SceneError("material.energy", f"cannot be written to a file: {exc}") from None
+            out[name] = table
+        return out
+
+    def to_toml(self, path: str | Path | None = None) -> str:
+        """TOML text of the scene; written atomically to ``path`` when given."""
+        import tomli_w
+
+        text = tomli_w.dumps(self.to_dict())
+        if path is not None:
+            from ..io.atomic import atomic_write_text
+
+            atomic_write_text(Path(path), text)
+        return text
+
+    def replace(self, values: dict[str, Any]) -> Scene:
+        """A copy with dotted keys replaced, e.g. ``{"walls.friction": 0.3}`` (validated)."""
+        table = self.to_dict()
+        for dotted, value in values.items():
+            parts = dotted.split(".")
+            if len(parts) < 2 or parts[0] not in SECTIONS:
+                raise SceneError(dotted, f"must be section.key with a section among {', '.join(SECTIONS)}")
+            node = table.setdefault(parts[0], {})
+            for part in parts[1:-1]:
+                node = node.setdefault(part, {})
+            node[parts[-1]] = value
+        return Scene.from_dict(table)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Scene):
+            return NotImplemented
+        try:
+            return self.to_dict() == other.to_dict()
+        except SceneError:
+            return self is other
+
+    __hash__ = None  # type: ignore[assignment]

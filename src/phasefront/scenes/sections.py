@@ -1,0 +1,193 @@
+"""The sections of a scene: frozen dataclasses with SI defaults (the one documented place).
+
+A scene file (TOML) has the tables ``[geometry] [material] [walls] [ram] [initial]
+[heterogeneity] [numerics] [output]``; every key, its unit and default is listed by
+``phasefront validate --keys`` and in :data:`SECTIONS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import SceneError
+from .fields import (boolean, fraction, integer_at_least, key, non_negative, one_of, optional,
+                     positive, string, table_of_pairs)
+
+__all__ = ["Geometry", "Material", "Walls", "Ram", "Initial", "Heterogeneity", "Numerics",
+           "Output", "SECTIONS"]
+
+
+def _energy(path: str, value: Any) -> Any:
+    from ..energy import Energy, from_dict
+
+    if isinstance(value, Energy):
+        return value
+    return from_dict(value, path)
+
+
+def _pressure(path: str, value: Any) -> Any:
+    if isinstance(value, (list, tuple)):
+        return table_of_pairs("pressure")(path, value)
+    return non_negative(path, value)
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """``[geometry]``: the container and its discretisation."""
+
+    kind: str = key("column", "column (1D), cell (quasi-2D plane), die (axisymmetric r–z), mesh "
+                    "(a gmsh file)", check=one_of("column", "cell", "die", "mesh"))
+    height: float = key(0.2, "height of the aggregate before compaction (reference length L)", "m",
+                        positive)
+    elements: int = key(400, "elements along the height", check=integer_at_least(2))
+    diameter: float | None = key(None, "diameter of a round column or die (wall friction: P/A = 4/D)",
+                                 "m", optional(positive))
+    width: float | None = key(None, "width of a rectangular column or of the cell", "m",
+                              optional(positive))
+    thickness: float | None = key(None, "thickness (gap) of a rectangular column or of the cell",
+                                  "m", optional(positive))
+    mesh: str | None = key(None, "gmsh .msh file (kind = mesh) with physical groups ram, bottom, "
+                           "walls", check=optional(string))
+    lateral_elements: int | None = key(None, "elements across the width/radius (2D); default "
+                                       "from the aspect ratio", check=optional(integer_at_least(1)))
+
+
+@dataclass(frozen=True)
+class Material:
+    """``[material]``: the aggregate."""
+
+    energy: Any = key({"model": "ring_buckling"}, "stored energy φ(λ): a table {model = ..., "
+                      "parameters} (ring_buckling, two_parabola, quartic, tabulated, sum, scaled) "
+                      "or an Energy object", "Pa", _energy)
+    density: float = key(950.0, "density ρ0 of the poured (open) aggregate", "kg/m³", positive)
+    viscosity: float = key(200.0, "viscosity η of rearrangement (s = φ' + η λ_t − κ λ_XX)", "Pa·s",
+                           positive)
+    capillarity: float = key(0.04, "gradient (capillarity) coefficient κ; 0 = viscosity only "
+                             "(metastable: the front runs at the spinodal, not at p_t)", "Pa·m²",
+                             non_negative)
+    friction_dissipation: bool = key(True, "treat the energy's friction term φ_f = p_f (1 − λ) as "
+                                     "rate-independent dissipation acting only in compaction",
+                                     check=boolean)
+    shear_modulus: float = key(20e3, "isochoric shear modulus G (2D)", "Pa", non_negative)
+
+
+@dataclass(frozen=True)
+class Walls:
+    """``[walls]``: friction of the container (Janssen) and the ram/bottom contact."""
+
+    friction: float = key(0.0, "wall friction coefficient μ", check=non_negative)
+    lateral_ratio: float = key(0.4, "Janssen ratio K of wall-normal to axial stress", check=fraction)
+    plate_friction: float = key(0.0, "friction coefficient μ_p of the cell's front/back plates",
+                                check=non_negative)
+    ram: str = key("slip", "ram face: slip or stick (2D)", check=one_of("slip", "stick"))
+    bottom: str = key("slip", "bottom: slip or stick (2D)", check=one_of("slip", "stick"))
+
+
+@dataclass(frozen=True)
+class Ram:
+    """``[ram]``: how the ram moves. Give one of velocity (+ stroke), history, or pressure."""
+
+    velocity: float | None = key(None, "constant ram speed (default 1e-3 when nothing else is "
+                                 "given)", "m/s", optional(positive))
+    stroke: float | None = key(None, "ram travel at constant speed; default: until the column is "
+                               "fully transformed", "m", optional(positive))
+    history: list[list[float]] | None = key(None, "displacement history [[t, d], ...] (piecewise "
+                                            "linear; unloading where d decreases)", "s, m",
+                                            optional(table_of_pairs("displacement")))
+    pressure: Any = key(None, "ram pressure: a constant or a table [[t, p], ...]", "Pa",
+                        optional(_pressure))
+    duration: float | None = key(None, "duration of a pressure-controlled run (default: last time "
+                                 "of the pressure table)", "s", optional(positive))
+
+    DEFAULT_VELOCITY = 1e-3
+
+    @property
+    def mode(self) -> str:
+        """``"velocity"``, ``"history"`` or ``"pressure"``."""
+        given = [m for m in ("velocity", "history", "pressure") if getattr(self, m) is not None]
+        return given[0] if given else "velocity"
+
+    def check(self) -> None:
+        """Raise when the ram settings contradict each other."""
+        given = [m for m in ("velocity", "history", "pressure") if getattr(self, m) is not None]
+        if len(given) > 1:
+            raise SceneError(f"ram.{given[1]}", f"contradicts ram.{given[0]}: give only one of "
+                             "ram.velocity (+ ram.stroke), ram.history, ram.pressure")
+        if self.stroke is not None and self.mode != "velocity":
+            raise SceneError("ram.stroke", f"only applies with ram.velocity, not with ram.{self.mode}")
+        if self.duration is not None and self.mode != "pressure":
+            raise SceneError("ram.duration", "only applies with ram.pressure")
+        if self.mode == "pressure" and not isinstance(self.pressure, list) and self.duration is None:
+            raise SceneError("ram.duration", "required with a constant ram.pressure")
+        if self.mode == "history" and self.history is not None and self.history[0][1] != 0.0:
+            raise SceneError("ram.history[0][1]", "the displacement history must start at d = 0")
+
+
+@dataclass(frozen=True)
+class Initial:
+    """``[initial]``: the state at t = 0."""
+
+    state: str = key("relaxed", "relaxed (λ = 1, p = 0) or maxwell (L at λ_L with an H layer of "
+                     "thickness initial.seed at the ram)", check=one_of("relaxed", "maxwell"))
+    seed: float = key(0.0, "thickness of the H layer at the ram (maxwell state), reference length",
+                      "m", non_negative)
+
+
+@dataclass(frozen=True)
+class Heterogeneity:
+    """``[heterogeneity]``: a seeded random field perturbing the energy.
+
+    The local energy is ``φ(λ) − a ξ(X) (λ − 1)`` with ``ξ`` a unit-variance Gaussian field of
+    correlation length ``ℓ``: it shifts the local transformation and spinodal pressures by ``a ξ``.
+    """
+
+    amplitude: float = key(0.0, "standard deviation a of the local pressure shift", "Pa",
+                           non_negative)
+    correlation_length: float | None = key(None, "correlation length ℓ of the field (default: "
+                                           "height/50)", "m", optional(positive))
+    seed: int = key(0, "random seed of the field", check=integer_at_least(0))
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """``[numerics]``: discretisation and time-stepping controls."""
+
+    method: str = key("banded", "1D assembly: banded (fast, vectorised) or skfem (reference)",
+                      check=one_of("banded", "skfem"))
+    rtol: float = key(2e-3, "local time-error tolerance on λ per step (backward Euler estimate)",
+                      check=positive)
+    dt_initial: float | None = key(None, "first time step (default from the ram speed)", "s",
+                                   optional(positive))
+    dt_max: float | None = key(None, "largest time step (default: 1/50 of the run)", "s",
+                               optional(positive))
+    newton_tol: float = key(1e-9, "Newton tolerance on the residual, relative to the pressure scale",
+                            check=positive)
+    max_newton: int = key(30, "Newton iterations before a step is cut", check=integer_at_least(2))
+    max_steps: int = key(200000, "time steps before the run stops", check=integer_at_least(1))
+    friction_velocity: float = key(1e-3, "regularisation of sgn(u_t) for wall friction, relative "
+                                   "to the ram speed", check=positive)
+    dissipation_rate: float = key(1e-3, "regularisation of the friction dissipation's on/off in "
+                                  "λ_t, relative to the loading rate v/L", check=positive)
+    checkpoint_every: int = key(0, "write a checkpoint every N steps (0: only at the end and on "
+                                "interruption)", check=integer_at_least(0))
+
+
+@dataclass(frozen=True)
+class Output:
+    """``[output]``: what is written and where."""
+
+    directory: str | None = key(None, "run directory (none: keep results in memory only)",
+                                check=optional(string))
+    vtk: bool = key(False, "write a .vtu per output time and a .pvd collection", check=boolean)
+    every: float | None = key(None, "time between field snapshots (default: 1/50 of the run)", "s",
+                              optional(positive))
+    plots: bool = key(False, "write the standard plots (matplotlib) into the run directory",
+                      check=boolean)
+
+
+#: Section name → dataclass, in file order.
+SECTIONS: dict[str, type] = {
+    "geometry": Geometry, "material": Material, "walls": Walls, "ram": Ram, "initial": Initial,
+    "heterogeneity": Heterogeneity, "numerics": Numerics, "output": Output,
+}

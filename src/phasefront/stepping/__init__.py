@@ -1,0 +1,1 @@
+"""Time stepping: the model contract, adaptive step control and the one driver loop."""
