@@ -127,7 +127,8 @@ def load_checkpoint(path: StrPath) -> tuple[dict[str, StateValue], dict[str, Any
     if not p.is_file():
         raise FileNotFoundError(f"load_checkpoint: no checkpoint at {p}")
     try:
-        with np.load(p, allow_pickle=False) as npz:
+        # Open the file ourselves: np.load leaks its own handle when the zip is unreadable.
+        with open(p, "rb") as fh, np.load(fh, allow_pickle=False) as npz:
             if _HEADER not in npz.files:
                 raise ValueError(f"{p}: not a phasefront checkpoint (no {_HEADER} member)")
             header = json.loads(str(npz[_HEADER][()]))
