@@ -1,0 +1,1 @@
+"""Plots and renders of phasefront results; matplotlib and pyvista load only when used."""
