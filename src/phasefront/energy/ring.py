@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -179,17 +180,17 @@ class RingBuckling(Energy):
 
     model = "ring_buckling"
 
-    @property
+    @cached_property
     def tangent(self) -> RingTangent:
         """The tangent part ``φ_t``."""
         return RingTangent(self.E_t, self.lam_c)
 
-    @property
+    @cached_property
     def buckling(self) -> BucklingRelaxation:
         """The buckling relaxation ``φ_b``."""
         return BucklingRelaxation(self.W_b, self.lam_b, self.w_b)
 
-    @property
+    @cached_property
     def friction(self) -> FrictionWork:
         """The friction work ``φ_f``."""
         return FrictionWork(self.p_f)
