@@ -1,0 +1,126 @@
+"""One implicit step of the column with wall friction (Janssen): a banded 3-field system.
+
+Unknowns at every node: stretch ``λ_i``, pressure ``p_i`` and displacement ``u_i``
+(interleaved ``[λ_0, p_0, u_0, λ_1, …]``). Equations (physics.md §3):
+
+- constitutive (P1, nodal quadrature): ``m_i (σ_i + p_i) + κ (K λ)_i = 0``;
+- equilibrium on each element, trapezoidal: ``p_{i+1} − p_i + c h/2 (g_i + g_{i+1}) = 0`` with
+  ``g = λ p S_v(u_t)``, the Janssen wall friction ``dp/dX = −c λ p sgn(u_t)``, ``c = μ K P/A``,
+  ``S_v(w) = w/√(w² + v_ε²)`` a smooth sign (exact as ``v_ε → 0``), ``u_t = (u − u_n)/Δt``;
+- kinematics on each element: ``u_{i+1} − u_i = h ((λ_i + λ_{i+1})/2 − 1)``;
+- ``u_N = 0`` (bottom) and ``u_0 = d`` (displacement control) or ``p_0 = P`` (pressure).
+
+Rows are ordered ``[ram BC, (constitutive_i, equilibrium_i, kinematics_i)_{i<N},
+constitutive_N, bottom BC]`` so the Jacobian is banded with 4 sub- and 3 super-diagonals and
+each Newton iteration is one O(N) banded LU solve (friction makes it non-symmetric).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import solve_banded
+
+from ..stepping.model import Control
+from .grid import Grid
+from .local import LocalLaw
+from .newton import NewtonResult, newton
+
+__all__ = ["solve_janssen_step", "smooth_sign"]
+
+Array = NDArray[np.float64]
+LOWER, UPPER = 4, 3
+
+
+def smooth_sign(w: Array, v_eps: float) -> tuple[Array, Array]:
+    """``S_v(w) = w/√(w² + v_ε²)`` and its derivative."""
+    r = np.sqrt(w * w + v_eps * v_eps)
+    return w / r, v_eps * v_eps / r**3
+
+
+def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps: float,
+                       state_n: dict[str, Array], guess: dict[str, Array], dt: float,
+                       control: Control, p_scale: float, tol: float, max_iter: int,
+                       domain: tuple[float, float]) -> NewtonResult:
+    """Newton solve of one backward-Euler step with wall friction; ``z`` interleaves λ, p, u."""
+    n = grid.nodes
+    N = grid.elements
+    h = grid.h
+    m = grid.weights
+    lam_n, u_n = state_n["lam"], state_n["u"]
+    kdiag = kappa * grid.stiffness_diagonal
+    displacement = control.kind == "displacement"
+    lo, hi = domain
+    size = 3 * n
+    iL = 3 * np.arange(n)          # columns of λ_i
+    iP = iL + 1                    # columns of p_i
+    iU = iL + 2                    # columns of u_i
+    rE1 = 3 * np.arange(n) + 1     # rows of the constitutive equations
+    rE2 = 3 * np.arange(N) + 2     # rows of equilibrium on element i
+    rE3 = 3 * np.arange(N) + 3     # rows of kinematics on element i
+    ch2 = 0.5 * c * h
+    # Row scaling: stress rows by m p_scale, equilibrium by p_scale, lengths by h.
+    scale = np.empty(size)
+    scale[0] = h if displacement else p_scale
+    scale[rE1] = m * p_scale
+    scale[rE2] = p_scale
+    scale[rE3] = h
+    scale[-1] = h
+
+    def unpack(z: Array) -> tuple[Array, Array, Array]:
+        return z[iL], z[iP], z[iU]
+
+    def evaluate(z: Array) -> tuple[Array, tuple]:
+        lam, p, u = unpack(z)
+        s, ds = law.stress(lam, lam_n, dt)
+        sg, dsg = smooth_sign((u - u_n) / dt, v_eps)
+        g = lam * p * sg
+        F = np.empty(size)
+        F[0] = (u[0] - control.value) if displacement else (p[0] - control.value)
+        F[rE1] = m * (s + p) + kappa * grid.laplacian(lam)
+        F[rE2] = p[1:] - p[:-1] + ch2 * (g[:-1] + g[1:])
+        F[rE3] = u[1:] - u[:-1] - 0.5 * h * (lam[:-1] + lam[1:]) + h
+        F[-1] = u[-1]
+        return F / scale, (F, ds, sg, dsg)
+
+    def direction(z: Array, data: tuple) -> Array:
+        F, ds, sg, dsg = data
+        lam, p, u = unpack(z)
+        ab = np.zeros((LOWER + UPPER + 1, size))
+
+        def put(rows: Array, cols: Array, vals: Array | float) -> None:
+            ab[UPPER + rows - cols, cols] += vals
+
+        if displacement:
+            put(np.array([0]), np.array([iU[0]]), 1.0)
+        else:
+            put(np.array([0]), np.array([iP[0]]), 1.0)
+        # constitutive rows
+        put(rE1, iL, m * ds + kdiag)
+        put(rE1, iP, m)
+        put(rE1[:-1], iL[1:], -kappa / h)
+        put(rE1[1:], iL[:-1], -kappa / h)
+        # equilibrium rows (element i joins nodes i, i+1)
+        a, b = slice(0, N), slice(1, n)
+        put(rE2, iP[a], -1.0 + ch2 * lam[a] * sg[a])
+        put(rE2, iP[b], 1.0 + ch2 * lam[b] * sg[b])
+        put(rE2, iL[a], ch2 * p[a] * sg[a])
+        put(rE2, iL[b], ch2 * p[b] * sg[b])
+        put(rE2, iU[a], ch2 * lam[a] * p[a] * dsg[a] / dt)
+        put(rE2, iU[b], ch2 * lam[b] * p[b] * dsg[b] / dt)
+        # kinematic rows
+        put(rE3, iU[b], 1.0)
+        put(rE3, iU[a], -1.0)
+        put(rE3, iL[a], -0.5 * h)
+        put(rE3, iL[b], -0.5 * h)
+        # bottom
+        put(np.array([size - 1]), np.array([iU[-1]]), 1.0)
+        return solve_banded((LOWER, UPPER), ab, -F, check_finite=False)
+
+    def admissible(z: Array) -> bool:
+        lam = z[iL]
+        return bool(np.all(lam > lo) and np.all(lam < hi) and np.all(np.isfinite(z)))
+
+    z0 = np.empty(size)
+    z0[iL], z0[iP], z0[iU] = guess["lam"], guess["p"], guess["u"]
+    return newton(z0, evaluate, direction, admissible, tol, max_iter)

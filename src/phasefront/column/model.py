@@ -1,0 +1,254 @@
+"""The column model: ram compaction of a 1D aggregate (physics.md §3–§8).
+
+Governing equations, reference coordinate ``X ∈ [0, L]`` (``X = 0`` the ram face):
+
+- stress ``s = φ'(λ) + η λ_t − κ λ_XX`` (minus the friction resistance ``p_f`` while
+  compacting, when the energy's friction term is treated as dissipation), pressure ``p = −s``;
+- equilibrium ``p_X = −c λ p sgn(u_t)`` (Janssen wall friction, ``c = μ K P/A``; 0 without);
+- ``u(0) = d(t)`` or ``p(0) = P(t)`` at the ram, ``u(L) = 0``, ``λ_X = 0`` at both ends.
+
+Discretisation: P1 elements in λ with nodal quadrature. Without wall friction the pressure is
+uniform and each Newton iteration solves a tridiagonal system with the ram pressure as a border
+unknown (:mod:`.frictionless`); with friction the pressure and displacement are nodal unknowns
+of a banded system (:mod:`.janssen`). Both are hand-vectorised; :mod:`.skfem_reference`
+assembles the same equations with scikit-fem as the reference they are tested against.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..common_tangent import MaxwellResult, maxwell
+from ..energy import Energy
+from ..errors import SceneError
+from ..heterogeneity import random_field
+from ..scenes import Scene
+from ..stepping.model import Control, Frame, State, StepOutcome
+from .frictionless import solve_frictionless_step
+from .grid import Grid
+from .janssen import solve_janssen_step
+from .local import LocalLaw
+
+__all__ = ["ColumnModel", "wall_friction_coefficient", "interface_width"]
+
+Array = NDArray[np.float64]
+
+
+def wall_friction_coefficient(scene: Scene) -> float:
+    """``c = μ K P/A`` (1/m): ``P/A = 4/D`` (round) or ``2(w + t)/(w t)`` (rectangular)."""
+    w, g = scene.walls, scene.geometry
+    if w.friction == 0.0:
+        return 0.0
+    if g.diameter is not None:
+        return w.friction * w.lateral_ratio * 4.0 / g.diameter
+    assert g.width is not None and g.thickness is not None
+    return w.friction * w.lateral_ratio * 2.0 * (g.width + g.thickness) / (g.width * g.thickness)
+
+
+def interface_width(energy: Energy, mx: MaxwellResult, kappa: float) -> float:
+    """Interface width ``δ = [λ] √(κ/(2 max ΔW))`` (m), ``ΔW = φ − φ(λ_H) + p_t (λ − λ_H)``.
+
+    For the quartic this is ``√(2κ/c)/(λ_L − λ_H)`` up to the factor of the tanh profile
+    (physics.md §4); it sets the resolution requirement ``h ≤ δ/4``.
+    """
+    lam = np.linspace(mx.lam_H, mx.lam_L, 401)
+    dW = energy.phi(lam) - energy.phi(mx.lam_H) + mx.p_t * (lam - mx.lam_H)
+    return float((mx.lam_L - mx.lam_H) * np.sqrt(kappa / (2.0 * max(float(dW.max()), 1e-300))))
+
+
+@dataclass
+class ColumnModel:
+    """1D column of a scene (``geometry.kind = "column"``); implements the model contract."""
+
+    scene: Scene
+
+    def __post_init__(self) -> None:
+        sc = self.scene
+        if sc.geometry.kind != "column":
+            raise SceneError("geometry.kind", f"ColumnModel needs 'column', got {sc.geometry.kind!r}")
+        full: Energy = sc.material.energy
+        self.energy_full = full
+        self.mx = maxwell(full)
+        stored, p_f = full.split_dissipation() if sc.material.friction_dissipation else (full, 0.0)
+        self.p_f = float(np.asarray(p_f))
+        self.stored = stored
+        self.grid = Grid(sc.geometry.height, sc.geometry.elements)
+        self.kappa = sc.material.capillarity
+        self.eta = sc.material.viscosity
+        self.c = wall_friction_coefficient(sc)
+        self.domain = full.domain
+        het = sc.heterogeneity
+        shift = None
+        if het.amplitude > 0.0:
+            ell = het.correlation_length or sc.geometry.height / 50.0
+            shift = het.amplitude * random_field(self.grid.X, ell, het.seed)
+        self.shift = shift
+        v = sc.ram.velocity or sc.ram.DEFAULT_VELOCITY
+        self.rate_scale = v / sc.geometry.height
+        self.law = LocalLaw(stored, shift, self.eta, self.p_f,
+                            sc.numerics.dissipation_rate * self.rate_scale)
+        self.v_eps = sc.numerics.friction_velocity * v
+        self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
+        self.lam_mid = 0.5 * (self.mx.lam_L + self.mx.lam_H)
+        self.delta = interface_width(full, self.mx, self.kappa) if self.kappa > 0 else 0.0
+        self.warnings: list[str] = []
+        if self.kappa == 0.0:
+            self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
+                       "pressure, not at the transformation pressure p_t (physics.md §4)")
+        elif self.grid.h > 0.25 * self.delta:
+            self._warn(f"geometry.elements: the interface (width δ = {self.delta:.3g} m) is "
+                       f"under-resolved by h = {self.grid.h:.3g} m > δ/4; fronts may be pinned or "
+                       f"slowed — use at least {int(np.ceil(4 * self.grid.length / self.delta))} "
+                       "elements")
+
+    def _warn(self, message: str) -> None:
+        self.warnings.append(message)
+        warnings.warn(message, stacklevel=3)
+
+    # -- contract ---------------------------------------------------------------------------
+    def default_stroke(self) -> float:
+        """Ram travel that transforms the whole column plus a margin (m)."""
+        L = self.grid.length
+        return L * (1.0 - self.mx.lam_H) + 0.05 * L * (self.mx.lam_L - self.mx.lam_H)
+
+    def initial_state(self) -> State:
+        g, sc = self.grid, self.scene
+        if sc.initial.state == "maxwell":
+            width = max(self.delta, 2.0 * g.h)
+            lam = self.mx.lam_H + (self.mx.lam_L - self.mx.lam_H) * 0.5 * (
+                1.0 + np.tanh((g.X - sc.initial.seed) / (0.5 * width)))
+            if sc.initial.seed == 0.0:
+                lam = np.full(g.nodes, self.mx.lam_L)
+            P = self.mx.p_t
+        else:
+            lam = np.ones(g.nodes)
+            P = float(-self.stored.dphi(1.0)) + (float(self.shift[0]) * 0 if self.shift is not None else 0.0)
+        d = g.integral(1.0 - lam)
+        u = d + g.cumulative(lam - 1.0)
+        state: State = {
+            "t": 0.0, "dt": 0.0, "lam": lam, "p": np.full(g.nodes, P), "u": u, "d": d, "P": P,
+            "ram_work": 0.0, "viscous_dissipation": 0.0, "wall_dissipation": 0.0,
+            "resistance_dissipation": 0.0,
+        }
+        state["stored_energy0"] = self.stored_energy(lam)
+        return state
+
+    def stored_energy(self, lam: Array) -> float:
+        """``∫ φ_stored dX + κ/2 ∫ λ_X² dX`` per unit cross-section (J/m²)."""
+        return self.grid.integral(self.law.stored(lam)) + self.kappa * self.grid.gradient_energy(lam)
+
+    def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
+        g = self.grid
+        lam_n = state["lam"]
+        tol, max_it = self.scene.numerics.newton_tol, self.scene.numerics.max_newton
+        # Predictor: linear extrapolation of the last step (helps Newton along a moving front).
+        guess_lam = lam_n
+        if state["dt"] > 0 and "lam_prev" in state:
+            guess_lam = lam_n + (dt / state["dt"]) * (lam_n - state["lam_prev"])
+            if not np.all((guess_lam > self.domain[0]) & (guess_lam < self.domain[1])):
+                guess_lam = lam_n
+        if self.c == 0.0:
+            res = solve_frictionless_step(g, self.law, self.kappa, lam_n, guess_lam, state["P"], dt,
+                                          control, self.p_scale, tol, max_it, self.domain)
+            if not res.converged and guess_lam is not lam_n:
+                res = solve_frictionless_step(g, self.law, self.kappa, lam_n, lam_n, state["P"], dt,
+                                              control, self.p_scale, tol, max_it, self.domain)
+            if not res.converged:
+                return StepOutcome(None, False, res.iterations, res.reason, res.residual)
+            lam = res.z[: g.nodes]
+            P = float(res.z[g.nodes]) if control.kind == "displacement" else control.value
+            d = g.integral(1.0 - lam) if control.kind == "pressure" else control.value
+            p = np.full(g.nodes, P)
+            u = d + g.cumulative(lam - 1.0)
+        else:
+            guess = {"lam": guess_lam, "p": state["p"], "u": state["u"]}
+            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, state, guess, dt,
+                                     control, self.p_scale, tol, max_it, self.domain)
+            if not res.converged and guess_lam is not lam_n:
+                guess["lam"] = lam_n
+                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, state, guess,
+                                         dt, control, self.p_scale, tol, max_it, self.domain)
+            if not res.converged:
+                return StepOutcome(None, False, res.iterations, res.reason, res.residual)
+            lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
+            P, d = float(p[0]), float(u[0])
+        new = self._advance(state, t, dt, lam, p, u, d, P)
+        return StepOutcome(new, True, res.iterations, "", res.residual)
+
+    def _advance(self, state: State, t: float, dt: float, lam: Array, p: Array, u: Array,
+                 d: float, P: float) -> State:
+        """New state with the energy-budget accumulators updated over the step."""
+        g = self.grid
+        lam_n = state["lam"]
+        visc = g.integral(self.eta * (lam - lam_n) ** 2 / dt)
+        resist = g.integral(self.law.resistance_work(lam, lam_n, dt))
+        wall = 0.0
+        if self.c > 0.0:
+            from .janssen import smooth_sign
+
+            sg, _ = smooth_sign((u - state["u"]) / dt, self.v_eps)
+            wall = g.integral(self.c * lam * p * sg * (u - state["u"]))
+        return {
+            "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P, "lam_prev": lam_n,
+            "ram_work": state["ram_work"] + P * (d - state["d"]),
+            "viscous_dissipation": state["viscous_dissipation"] + visc,
+            "wall_dissipation": state["wall_dissipation"] + wall,
+            "resistance_dissipation": state["resistance_dissipation"] + resist,
+            "stored_energy0": state["stored_energy0"],
+        }
+
+    def error_estimate(self, new: State, old: State, older: State | None) -> float:
+        """``Δt/(Δt + Δt_old) · max |λ − λ_pred|``: backward Euler's local error in λ."""
+        if older is None or old["dt"] <= 0.0:
+            return 0.0
+        dt, dt_old = new["dt"], old["dt"]
+        pred = old["lam"] + (dt / dt_old) * (old["lam"] - older["lam"])
+        return float(dt / (dt + dt_old) * np.max(np.abs(new["lam"] - pred)))
+
+    def diagnostics(self, state: State) -> dict[str, float]:
+        from ..diagnostics.front import front_crossings, h_fraction
+
+        g = self.grid
+        lam = state["lam"]
+        X_f, domains = front_crossings(g.X, lam, self.lam_mid)
+        x_f = float(np.interp(X_f, g.X, g.cumulative(lam))) if X_f > 0 else 0.0
+        stored = self.stored_energy(lam)
+        dissipated = (state["viscous_dissipation"] + state["wall_dissipation"]
+                      + state["resistance_dissipation"])
+        residual = state["ram_work"] - (stored - state["stored_energy0"]) - dissipated
+        return {
+            "ram_displacement": state["d"],
+            "ram_pressure": state["P"],
+            "bottom_pressure": float(state["p"][-1]),
+            "front_position": x_f,
+            "front_reference": X_f,
+            "alpha": h_fraction(g.X, lam, self.lam_mid) / g.length,
+            "h_domains": float(domains),
+            "stored_energy": stored,
+            "ram_work": state["ram_work"],
+            "viscous_dissipation": state["viscous_dissipation"],
+            "wall_dissipation": state["wall_dissipation"],
+            "resistance_dissipation": state["resistance_dissipation"],
+            "energy_residual": residual,
+            "mass_error": abs(g.integral(lam) - (g.length - state["d"])) / g.length,
+            "lam_min": float(lam.min()),
+            "lam_max": float(lam.max()),
+        }
+
+    def frame(self, state: State) -> Frame:
+        g = self.grid
+        lam = state["lam"]
+        rho0 = self.scene.material.density
+        pts = g.X[:, None]
+        cells = [("line", np.column_stack((np.arange(g.elements), np.arange(1, g.nodes))))]
+        return Frame(pts, cells, {
+            "displacement": state["u"][:, None],
+            "stretch": lam,
+            "density": rho0 / lam,
+            "pressure": state["p"],
+            "phase": (lam < self.lam_mid).astype(np.float64),
+        })

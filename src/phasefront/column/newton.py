@@ -1,0 +1,67 @@
+"""Damped Newton iteration with a backtracking line search on the scaled residual norm.
+
+The caller supplies ``evaluate(z) -> (r, data)`` (the residual scaled so that each entry is
+dimensionless and ``max |r| ≤ tol`` means converged) and ``direction(z, data) -> dz`` (the
+Newton step solving ``J dz = −r``). A trial point that is inadmissible (outside the energy's
+domain, non-finite) or does not decrease ``|r|²`` by the Armijo factor is halved, down to
+``1/2¹⁴``; failure is *reported* with a reason, never raised.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["NewtonResult", "newton"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass
+class NewtonResult:
+    """Outcome of :func:`newton`."""
+
+    z: Array
+    converged: bool
+    iterations: int
+    residual: float
+    reason: str = ""
+    data: Any = None
+
+
+def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
+           direction: Callable[[Array, Any], Array], admissible: Callable[[Array], bool],
+           tol: float, max_iter: int) -> NewtonResult:
+    """Solve ``r(z) = 0`` from ``z0`` (see module docstring)."""
+    z = z0
+    if not admissible(z):
+        return NewtonResult(z, False, 0, np.inf, "domain")
+    r, data = evaluate(z)
+    if not np.all(np.isfinite(r)):
+        return NewtonResult(z, False, 0, np.inf, "nan")
+    f = float(np.dot(r, r))
+    for it in range(1, max_iter + 1):
+        if float(np.max(np.abs(r))) <= tol:
+            return NewtonResult(z, True, it - 1, float(np.max(np.abs(r))), data=data)
+        dz = direction(z, data)
+        if not np.all(np.isfinite(dz)):
+            return NewtonResult(z, False, it, float(np.max(np.abs(r))), "singular")
+        alpha = 1.0
+        while True:
+            trial = z + alpha * dz
+            if admissible(trial):
+                r_try, data_try = evaluate(trial)
+                if np.all(np.isfinite(r_try)):
+                    f_try = float(np.dot(r_try, r_try))
+                    if f_try <= (1.0 - 1e-4 * alpha) * f:
+                        break
+            alpha *= 0.5
+            if alpha < 2.0**-14:
+                return NewtonResult(z, False, it, float(np.max(np.abs(r))), "line_search")
+        z, r, data, f = trial, r_try, data_try, f_try
+    res = float(np.max(np.abs(r)))
+    return NewtonResult(z, res <= tol, max_iter, res, "" if res <= tol else "newton", data)

@@ -1,0 +1,1 @@
+"""Diagnostics: fronts, phase fractions and the energy budget."""

@@ -1,0 +1,42 @@
+"""Seeded random fields that perturb the energy (heterogeneity of the poured aggregate).
+
+``ξ(X)`` is a stationary Gaussian field of unit variance and squared-exponential covariance
+``exp(−|r|²/(2ℓ²))``, built from ``M`` random Fourier modes (random features):
+``ξ(X) = √(2/M) Σ_j cos(k_j·X + β_j)`` with ``k_j ~ N(0, I/ℓ²)``, ``β_j ~ U(0, 2π)``. The field is a
+function of position, not of the mesh, so refining a mesh samples the same field.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["random_field"]
+
+
+def random_field(points: NDArray[np.float64], correlation_length: float, seed: int,
+                 modes: int = 256) -> NDArray[np.float64]:
+    """Unit-variance Gaussian random field at ``points``.
+
+    Parameters
+    ----------
+    points
+        Positions, shape ``(n,)`` or ``(n, dim)``, m.
+    correlation_length
+        ``ℓ``, m.
+    seed
+        Seed of :func:`numpy.random.default_rng`; the same seed gives the same field.
+    modes
+        Number of Fourier modes ``M`` (more: closer to Gaussian).
+
+    Returns
+    -------
+    ndarray, shape ``(n,)``
+    """
+    x = np.asarray(points, dtype=np.float64)
+    if x.ndim == 1:
+        x = x[:, None]
+    rng = np.random.default_rng(seed)
+    k = rng.standard_normal((modes, x.shape[1])) / correlation_length
+    beta = rng.uniform(0.0, 2.0 * np.pi, modes)
+    return np.sqrt(2.0 / modes) * np.cos(x @ k.T + beta).sum(axis=1)

@@ -1,0 +1,191 @@
+"""``run(scene)``: build the model, drive it through the ram protocol, keep and write results.
+
+Files (only with ``output.directory``): ``scene.toml`` (a copy), ``history.csv`` (rewritten
+atomically every few seconds and at the end), ``summary.json``, ``checkpoint.npz`` (every
+``numerics.checkpoint_every`` steps, at the end and on interruption), and with ``output.vtk``
+``frames.pvd`` + ``frames_NNNNN.vtu``. SIGINT/SIGTERM finish the current step, write everything
+and return with ``stop_reason = "interrupted"``; ``run(scene, resume=True)`` continues from the
+checkpoint and ends exactly where an uninterrupted run ends.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import signal
+import sys
+import threading
+import time as _time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import SceneError
+from .loading.ram import ram_from_scene
+from .result import Result
+from .scenes import Scene
+from .stepping.driver import DriverState, StepControls, drive
+from .stepping.model import Model
+from .stepping.trackers import (CheckpointTracker, EventTracker, HistoryTracker, ProgressTracker,
+                                SnapshotTracker, VtkTracker, restore_payload)
+
+__all__ = ["run", "build_model"]
+
+log = logging.getLogger("phasefront")
+
+
+def build_model(scene: Scene) -> Model:
+    """The model for ``geometry.kind``: the column (1D) or the plane/axisymmetric models (2D)."""
+    if scene.geometry.kind == "column":
+        if scene.numerics.method == "skfem":
+            from .column.skfem_reference import SkfemColumnModel
+
+            return SkfemColumnModel(scene)
+        from .column import ColumnModel
+
+        return ColumnModel(scene)
+    from .plane import build_plane_model  # type: ignore[attr-defined]
+
+    return build_plane_model(scene)
+
+
+@contextlib.contextmanager
+def _interruptible() -> Iterator[list[bool]]:
+    """Turn SIGINT/SIGTERM into a flag the loop checks between steps (main thread only)."""
+    flag = [False]
+    if threading.current_thread() is not threading.main_thread():
+        yield flag
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        flag[0] = True
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield flag
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _output_times(scene: Scene, end_time: float) -> np.ndarray:
+    every = scene.output.every or end_time / 50.0
+    n = max(1, int(np.ceil(end_time / every - 1e-9)))
+    times = np.minimum(np.arange(1, n + 1) * every, end_time)
+    return np.unique(times)
+
+
+def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: bool = False,
+        directory: str | Path | None = None) -> Result:
+    """Simulate a scene and return its :class:`~phasefront.result.Result`.
+
+    Parameters
+    ----------
+    scene
+        A :class:`~phasefront.scenes.Scene` or a dict for :meth:`Scene.from_dict`.
+    progress
+        Show a progress bar (tqdm); ``None``: only when stderr is a terminal.
+    resume
+        Continue from ``checkpoint.npz`` in the run directory (requires ``output.directory``
+        or ``directory``).
+    directory
+        Overrides ``output.directory``.
+    """
+    if isinstance(scene, dict):
+        scene = Scene.from_dict(scene)
+    outdir = Path(directory) if directory is not None else (
+        Path(scene.output.directory) if scene.output.directory else None)
+    if resume and outdir is None:
+        raise SceneError("output.directory", "resume needs a run directory")
+    tic = _time.perf_counter()
+    model = build_model(scene)
+    scene_toml = scene.to_toml() if outdir is not None else ""
+
+    history_rows: list[dict[str, float]] = []
+    ds: DriverState | None = None
+    if resume:
+        from .io.checkpoint import load_checkpoint
+
+        ck = outdir / "checkpoint.npz"  # type: ignore[operator]
+        if not ck.exists():
+            raise SceneError("output.directory", f"nothing to resume: {ck} does not exist")
+        arrays, meta = load_checkpoint(ck)
+        if meta.get("scene") != scene_toml:
+            raise SceneError("", f"{ck} belongs to a different scene; refusing to resume")
+        cols = meta["history_columns"]
+        history_rows = [dict(zip(cols, map(float, r))) for r in np.atleast_2d(arrays.pop("history"))]
+        ds = restore_payload(arrays, meta)
+
+    state0 = model.initial_state() if ds is None else None
+    d0 = float(state0["d"]) if state0 is not None else 0.0
+    if ds is not None:
+        d0 = float(history_rows[0]["ram_displacement"]) if history_rows else 0.0
+    default_stroke = model.default_stroke() if hasattr(model, "default_stroke") else 0.5 * scene.geometry.height
+    ram = ram_from_scene(scene.ram, default_stroke, d0)
+    end_time = ram.end_time
+    if not end_time > 0:
+        raise SceneError("ram.stroke", f"the ram must travel beyond the initial displacement {d0:.4g} m")
+    num = scene.numerics
+    v = scene.ram.velocity or scene.ram.DEFAULT_VELOCITY
+    dt0 = num.dt_initial or min(end_time * 1e-4, 1e-3 * scene.geometry.height / v)
+    controls = StepControls(rtol=num.rtol, dt_initial=dt0, dt_max=num.dt_max or end_time / 20.0,
+                            dt_min=1e-12 * end_time, max_steps=num.max_steps)
+    out_times = _output_times(scene, end_time)
+
+    if outdir is not None:
+        outdir.mkdir(parents=True, exist_ok=True)
+        if not resume:
+            scene.to_toml(outdir / "scene.toml")
+    history = HistoryTracker(outdir / "history.csv" if outdir else None, rows=history_rows)
+    snaps = SnapshotTracker(model)
+    trackers: list[Any] = [history, snaps, EventTracker(log.info)]
+    vtk = None
+    if scene.output.vtk and outdir is not None:
+        vtk = VtkTracker(model, outdir, resume_after=float(ds.state["t"]) if ds else None)
+        trackers.append(vtk)
+    if outdir is not None:
+        trackers.append(CheckpointTracker(outdir / "checkpoint.npz", num.checkpoint_every, history,
+                                          scene_toml))
+    show = sys.stderr.isatty() if progress is None else progress
+    if show:
+        try:
+            trackers.append(ProgressTracker(end_time, float(ds.state["t"]) if ds else 0.0))
+        except ImportError:
+            pass
+
+    if ds is None:
+        assert state0 is not None
+        ds = DriverState(state=state0, older=None, dt_next=controls.dt_initial)
+        from .stepping.driver import _row
+
+        row0 = _row(model, ds, 0.0, 0)
+        history.add(row0)
+        snaps.take(state0)
+        if vtk is not None:
+            vtk.write(state0)
+    profile: dict[str, float] = {"setup": _time.perf_counter() - tic}
+    with _interruptible() as flag:
+        ds, reason = drive(model, lambda t: ram.control(t), end_time, ram.breakpoints, out_times,
+                           controls, trackers, ds, should_stop=lambda: flag[0], profile=profile)
+    runtime = _time.perf_counter() - tic
+    result = Result(scene=scene, history=history.arrays(), stop_reason=reason,
+                    snapshots=snaps.snapshots, maxwell=getattr(model, "mx", None), runtime=runtime,
+                    profile=profile,
+                    stats={"accepted": ds.step, "rejected": ds.rejected, "failures": ds.failures,
+                           "newton_iterations": ds.newton_iterations},
+                    events=ds.events, warnings=list(getattr(model, "warnings", [])),
+                    directory=outdir)
+    if outdir is not None:
+        from .io.summary import write_summary
+
+        write_summary(outdir / "summary.json", result.summary())
+        if scene.output.plots:
+            try:
+                from .viz.plots import write_standard_plots
+
+                write_standard_plots(result, outdir)
+            except ImportError as exc:  # matplotlib missing: the numbers are still written
+                log.warning("plots skipped: %s", exc)
+    return result

@@ -1,0 +1,148 @@
+"""The one driver loop: adaptive backward-Euler steps of any model, observed by trackers.
+
+Each step the driver asks the ram protocol for the control at ``t + Δt``, lets the model solve
+the step, and accepts it when Newton converged and the model's local error estimate (in λ) is
+below ``rtol``; otherwise it cuts ``Δt`` (×¼ on a Newton failure, by the error ratio on a large
+error) and retries. Accepted steps grow ``Δt`` by ``0.9 √(rtol/err)`` (at most ×2): long steps
+while nothing transforms, short ones while a front crosses nodes or a nucleus forms. Steps end
+exactly on ram breakpoints and output times. Failure never raises: the run stops with a
+``stop_reason`` and everything accepted so far is kept.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from .model import Model, State
+
+__all__ = ["StepControls", "DriverState", "Tracker", "drive"]
+
+
+@dataclass(frozen=True)
+class StepControls:
+    """Time-step controls (s, and the error tolerance in units of λ)."""
+
+    rtol: float
+    dt_initial: float
+    dt_max: float
+    dt_min: float
+    max_steps: int
+
+
+@dataclass
+class DriverState:
+    """Everything the loop needs to continue exactly (checkpointed for resume)."""
+
+    state: State
+    older: State | None
+    dt_next: float
+    step: int = 0
+    rejected: int = 0
+    failures: int = 0
+    newton_iterations: int = 0
+    output_index: int = 0
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+
+class Tracker(Protocol):
+    """Observer of the loop (history, frames, progress, checkpoints)."""
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None: ...
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None: ...
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None: ...
+
+
+def _row(model: Model, ds: DriverState, err: float, iterations: int) -> dict[str, float]:
+    st = ds.state
+    row = {"time": float(st["t"]), "dt": float(st.get("dt", 0.0))}
+    row.update(model.diagnostics(st))
+    row["newton_iterations"] = float(iterations)
+    row["error_estimate"] = float(err)
+    return row
+
+
+def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
+          breakpoints: Sequence[float], output_times: Sequence[float], controls: StepControls,
+          trackers: Sequence[Tracker], ds: DriverState,
+          should_stop: Callable[[], bool] = lambda: False,
+          profile: dict[str, float] | None = None) -> tuple[DriverState, str]:
+    """Run the loop from ``ds`` to ``end_time``; returns the final driver state and stop reason.
+
+    ``output_times`` must be increasing; ``ds.output_index`` is the next one to hit. A fresh run
+    reports its initial state as output 0 before calling this function.
+    """
+    prof = profile if profile is not None else {}
+    stops = np.unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
+    outs = np.asarray(output_times, float)
+    row = _row(model, ds, 0.0, 0)
+    reason = ""
+    while True:
+        t = float(ds.state["t"])
+        if t >= end_time * (1.0 - 1e-12):
+            reason = "completed"
+            break
+        if ds.step >= controls.max_steps:
+            reason = f"max_steps: {controls.max_steps} steps before t = {end_time:g} s"
+            break
+        if should_stop():
+            reason = "interrupted"
+            break
+        nxt = stops[stops > t * (1 + 1e-12) + 1e-300]
+        t_stop = float(nxt[0]) if nxt.size else end_time
+        if ds.output_index < outs.size:
+            t_stop = min(t_stop, float(outs[ds.output_index]))
+        dt = min(ds.dt_next, controls.dt_max)
+        if t + dt >= t_stop - 1e-9 * dt or t + 1.5 * dt > t_stop:
+            dt = t_stop - t if t + dt >= t_stop - 1e-9 * dt else 0.5 * (t_stop - t)
+        t_new = t_stop if dt == t_stop - t else t + dt
+        tic = _time.perf_counter()
+        outcome = model.step(ds.state, t_new, t_new - t, control_at(t_new))
+        prof["step"] = prof.get("step", 0.0) + _time.perf_counter() - tic
+        if not outcome.converged or outcome.state is None:
+            ds.failures += 1
+            ds.dt_next = 0.25 * dt
+            if ds.dt_next < controls.dt_min:
+                reason = (f"step failed: {outcome.reason or 'newton'} at t = {t:.6g} s "
+                          f"(Δt = {dt:.3g} s, residual {outcome.residual:.3g})")
+                break
+            continue
+        err = model.error_estimate(outcome.state, ds.state, ds.older)
+        if not math.isfinite(err):
+            err = math.inf
+        if err > controls.rtol and dt > controls.dt_min:
+            ds.rejected += 1
+            ds.dt_next = dt * max(0.2, 0.9 * math.sqrt(controls.rtol / err))
+            continue
+        ds.older, ds.state = ds.state, outcome.state
+        ds.step += 1
+        ds.newton_iterations += outcome.iterations
+        grow = 2.0 if err == 0.0 else min(2.0, max(0.2, 0.9 * math.sqrt(controls.rtol / err)))
+        if outcome.iterations > 10:
+            grow = min(grow, 1.0)
+        proposed = min(ds.dt_next, controls.dt_max)
+        if dt >= 0.999 * proposed:
+            ds.dt_next = dt * grow
+        elif grow < 1.0:  # a step clipped to an output time or breakpoint: never grow from it
+            ds.dt_next = min(proposed, dt * grow)
+        tic = _time.perf_counter()
+        row = _row(model, ds, err, outcome.iterations)
+        prof["diagnostics"] = prof.get("diagnostics", 0.0) + _time.perf_counter() - tic
+        tic = _time.perf_counter()
+        for tr in trackers:
+            tr.on_step(ds, row)
+        if ds.output_index < outs.size and t_new >= outs[ds.output_index] * (1 - 1e-12):
+            for tr in trackers:
+                tr.on_output(ds, row)
+            ds.output_index += 1
+        prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
+    for tr in trackers:
+        tr.on_finish(ds, row, reason)
+    return ds, reason

@@ -1,0 +1,245 @@
+"""Observers of the driver loop: history, snapshots, VTK frames, events, progress, checkpoints.
+
+Each tracker has ``on_step`` (every accepted step), ``on_output`` (at output times) and
+``on_finish``. A scene pays only for what it uses: the VTK tracker exists only with
+``output.vtk``, files only with ``output.directory``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time as _time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..result import HISTORY_COLUMNS, Snapshot
+from .driver import DriverState
+from .model import Model
+
+__all__ = ["HistoryTracker", "SnapshotTracker", "VtkTracker", "EventTracker", "ProgressTracker",
+           "CheckpointTracker", "checkpoint_payload", "restore_payload"]
+
+
+class HistoryTracker:
+    """Rows in memory; with a path, the CSV is rewritten atomically every ``every_s`` seconds."""
+
+    def __init__(self, path: Path | None = None, every_s: float = 2.0,
+                 rows: list[dict[str, float]] | None = None) -> None:
+        self.rows: list[dict[str, float]] = rows if rows is not None else []
+        self.path = path
+        self.every_s = every_s
+        self._last = _time.monotonic()
+        self._writer = None
+        if path is not None:
+            from ..io.history import HistoryWriter
+
+            self._writer = HistoryWriter(path, HISTORY_COLUMNS)
+            for r in self.rows:
+                self._writer.append(self._complete(r))
+
+    def _complete(self, row: dict[str, float]) -> dict[str, float]:
+        return {c: float(row.get(c, np.nan)) for c in HISTORY_COLUMNS}
+
+    def add(self, row: dict[str, float]) -> None:
+        if self.rows:
+            prev = self.rows[-1]
+            dt = row["time"] - prev["time"]
+            row["front_speed"] = (row["front_reference"] - prev["front_reference"]) / dt if dt > 0 else 0.0
+        else:
+            row.setdefault("front_speed", 0.0)
+        self.rows.append(row)
+        if self._writer is not None:
+            self._writer.append(self._complete(row))
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        self.add(row)
+        if self._writer is not None and _time.monotonic() - self._last > self.every_s:
+            self.flush()
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
+        self.flush()
+
+    def flush(self) -> None:
+        if self._writer is not None:
+            self._writer.flush()
+            self._last = _time.monotonic()
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        keys = list(HISTORY_COLUMNS) + [k for k in (self.rows[0] if self.rows else {})
+                                        if k not in HISTORY_COLUMNS]
+        return {k: np.array([r.get(k, np.nan) for r in self.rows], dtype=float) for k in keys}
+
+
+class SnapshotTracker:
+    """Node fields ``X, lam, u, p, rho`` in memory at every output time."""
+
+    def __init__(self, model: Model, snapshots: list[Snapshot] | None = None) -> None:
+        self.model = model
+        self.snapshots: list[Snapshot] = snapshots if snapshots is not None else []
+
+    def take(self, state: dict[str, Any]) -> None:
+        fr = self.model.frame(state)
+        pd = fr.point_data
+        self.snapshots.append(Snapshot(float(state["t"]), {
+            "X": fr.points[:, 0].copy() if fr.points.shape[1] == 1 else fr.points.copy(),
+            "lam": np.array(pd["stretch"]), "u": np.array(pd["displacement"]).squeeze(),
+            "p": np.array(pd["pressure"]), "rho": np.array(pd["density"]),
+        }))
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
+        self.take(ds.state)
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
+        if not self.snapshots or self.snapshots[-1].time < ds.state["t"]:
+            self.take(ds.state)
+
+
+class VtkTracker:
+    """A ``.vtu`` per output time and the ``.pvd`` collection (written by :mod:`phasefront.io`)."""
+
+    def __init__(self, model: Model, directory: Path, resume_after: float | None = None) -> None:
+        from ..io.pvd import PvdWriter
+
+        self.model = model
+        if resume_after is not None and (directory / "frames.pvd").exists():
+            self.writer = PvdWriter.resume(directory, "frames", after_time=resume_after * (1 + 1e-12)
+                                           + 1e-300)
+        else:
+            self.writer = PvdWriter(directory, "frames")
+
+    def write(self, state: dict[str, Any]) -> None:
+        if self.writer.last_time is not None and state["t"] <= self.writer.last_time:
+            return
+        fr = self.model.frame(state)
+        self.writer.add(float(state["t"]), fr.points, fr.cells, fr.point_data, fr.cell_data or None)
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
+        self.write(ds.state)
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
+        self.write(ds.state)
+
+
+class EventTracker:
+    """Logs nucleation (the number of H domains grows) and annihilation events."""
+
+    def __init__(self, log: Any = None) -> None:
+        self.log = log
+        self._domains: float | None = None
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        n = row.get("h_domains")
+        if n is None:
+            return
+        if self._domains is not None and n > self._domains:
+            event = {"kind": "nucleation", "time": row["time"], "domains": int(n),
+                     "ram_pressure": row["ram_pressure"], "front_position": row["front_position"]}
+            ds.events.append(event)
+            if self.log is not None:
+                self.log(f"nucleation at t = {row['time']:.4g} s: {int(n)} H domain(s), "
+                         f"ram pressure {row['ram_pressure']:.4g} Pa")
+        self._domains = n
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
+        if self.log is not None:
+            self.log(f"stopped: {reason} after {ds.step} steps ({ds.rejected} rejected, "
+                     f"{ds.failures} Newton failures)")
+
+
+class ProgressTracker:
+    """A tqdm bar over simulated time (``tqdm.auto``: the notebook flavour in notebooks)."""
+
+    def __init__(self, end_time: float, start: float = 0.0) -> None:
+        from tqdm.auto import tqdm
+
+        self.end = end_time
+        self.bar = tqdm(total=1000, desc="phasefront", unit="‰", leave=True, file=sys.stderr)
+        self._shown = int(1000 * start / end_time)
+        self.bar.update(self._shown)
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        k = int(1000 * row["time"] / self.end)
+        if k > self._shown:
+            self.bar.update(k - self._shown)
+            self._shown = k
+            self.bar.set_postfix(p=f"{row['ram_pressure']:.3g}", alpha=f"{row['alpha']:.2f}",
+                                 refresh=False)
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
+        self.bar.close()
+
+
+def checkpoint_payload(ds: DriverState) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Flatten a driver state into arrays (``state/…``, ``older/…``) and JSON meta."""
+    arrays: dict[str, Any] = {f"state/{k}": v for k, v in ds.state.items()}
+    if ds.older is not None:
+        arrays.update({f"older/{k}": v for k, v in ds.older.items()})
+    meta = {"dt_next": ds.dt_next, "step": ds.step, "rejected": ds.rejected,
+            "failures": ds.failures, "newton_iterations": ds.newton_iterations,
+            "output_index": ds.output_index, "events": ds.events, "has_older": ds.older is not None}
+    return arrays, meta
+
+
+def restore_payload(arrays: dict[str, Any], meta: dict[str, Any]) -> DriverState:
+    """Inverse of :func:`checkpoint_payload`."""
+    def part(prefix: str) -> dict[str, Any]:
+        out = {}
+        for k, v in arrays.items():
+            if k.startswith(prefix):
+                out[k[len(prefix):]] = v.item() if isinstance(v, np.ndarray) and v.ndim == 0 else v
+        return out
+
+    return DriverState(state=part("state/"), older=part("older/") if meta["has_older"] else None,
+                       dt_next=float(meta["dt_next"]), step=int(meta["step"]),
+                       rejected=int(meta["rejected"]), failures=int(meta["failures"]),
+                       newton_iterations=int(meta["newton_iterations"]),
+                       output_index=int(meta["output_index"]), events=list(meta["events"]))
+
+
+class CheckpointTracker:
+    """Writes ``checkpoint.npz`` every ``every`` steps (0: only at the end) and at the finish,
+    together with the history rows so far, so ``resume`` continues exactly."""
+
+    def __init__(self, path: Path, every: int, history: HistoryTracker, scene_toml: str) -> None:
+        self.path = path
+        self.every = every
+        self.history = history
+        self.scene_toml = scene_toml
+
+    def save(self, ds: DriverState) -> None:
+        from ..io.checkpoint import save_checkpoint
+
+        arrays, meta = checkpoint_payload(ds)
+        cols = list(self.history.rows[0]) if self.history.rows else []
+        arrays["history"] = np.array([[r.get(c, np.nan) for c in cols] for r in self.history.rows],
+                                     dtype=float)
+        meta["history_columns"] = cols
+        meta["scene"] = self.scene_toml
+        save_checkpoint(self.path, arrays, meta)
+
+    def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        if self.every and ds.step % self.every == 0:
+            self.save(ds)
+
+    def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
+        self.save(ds)
