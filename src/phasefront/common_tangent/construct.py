@@ -56,8 +56,10 @@ def _range(energy: Energy, within: tuple[float, float] | None) -> tuple[float, f
         lo, hi = (float(v) for v in within)
         if not lo < hi:
             raise ValueError(f"within=(lo, hi) needs lo < hi, got {within}")
-        if lo < dlo or hi > dhi:
+        slack = 1e-12 * (hi - lo)
+        if lo < dlo - slack or hi > dhi + slack:
             raise ValueError(f"within={within} leaves the energy's domain {energy.domain}")
+        lo, hi = max(lo, dlo), min(hi, dhi)
     if not (np.isfinite(lo) and np.isfinite(hi)):
         raise ValueError(f"the energy's domain {energy.domain} is unbounded; pass "
                          "within=(lo, hi) to say which stretches to search")
@@ -93,8 +95,9 @@ def maxwell_all(energy: Energy, within: tuple[float, float] | None = None, *,
     convex
         ``"raise"`` (default): a member without a transformation raises
         :class:`~phasefront.NoTransformation` (naming the batch indices). ``"nan"``: its numbers
-        are NaN and ``converged`` False. Batch members with different numbers of
-        transformations are padded with NaN in the same way (or raise ``ValueError``).
+        are NaN and ``converged`` False; so are members whose tangent point falls on the edge
+        of the range. Batch members with different numbers of transformations are padded with
+        NaN in the same way (with ``"raise"`` they raise ``ValueError``).
 
     Returns
     -------
@@ -148,7 +151,9 @@ def maxwell_all(energy: Energy, within: tuple[float, float] | None = None, *,
     ib[rank, br.row] = br.right
     have[rank, br.row] = True
     edge = have & ((ia == 0) | (ib == samples - 1))
-    if np.any(edge):
+    if convex == "nan":
+        have &= ~edge
+    elif np.any(edge):
         raise ValueError(_edge_message(ia == 0, edge, bshape, lo, hi))
     # polish all transformations of all members at once, shape (K, *bshape)
     shape = (K,) + bshape
@@ -159,7 +164,9 @@ def maxwell_all(energy: Energy, within: tuple[float, float] | None = None, *,
     with np.errstate(all="ignore"):
         a, b, conv, iters = polish_tangent(energy.phi, energy.dphi, energy.d2phi, a0, b0, lo, hi)
         at_edge = ~fill & ((a <= lo) | (b >= hi))
-        if np.any(at_edge):
+        if convex == "nan":
+            fill |= at_edge
+        elif np.any(at_edge):
             raise ValueError(_edge_message((a <= lo).reshape(K, B), at_edge.reshape(K, B),
                                                bshape, lo, hi))
         ga, gb = energy.dphi(a), energy.dphi(b)

@@ -126,18 +126,42 @@ class Energy:
                 params[key] = float(np.broadcast_to(value, shape)[index])
         return type(self)(**params)
 
-    def check_derivatives(self, lam: ArrayLike | None = None) -> DerivativeCheck:
+    #: Stretches sampled by default by :meth:`check_derivatives` (intersected with ``domain``).
+    CHECK_RANGE: tuple[float, float] = (0.3, 1.5)
+
+    def check_derivatives(self, lam: ArrayLike | None = None,
+                          step: float = 1e-4) -> DerivativeCheck:
         """Compare ``dphi`` and ``d2phi`` with 4th-order central differences of the level below.
 
-        The step is ``1e-3`` of the domain width; the finite-difference error is then
-        ~1e-10 relative for smooth energies. Samples default to 201 points inside the domain.
-        Kinked energies should be checked away from their kink.
+        Parameters
+        ----------
+        lam
+            Stretches to check at; default 201 points spanning ``domain ∩ CHECK_RANGE`` (the
+            physically relevant stretches ``0.3 … 1.5``; the whole domain if they miss it).
+        step
+            Finite-difference step relative to the span of the samples, ``h = step·(max − min)``.
+
+        Notes
+        -----
+        The step is relative to the *sampled* range, not the domain, so energies with wide
+        domains and narrow features (a buckling step of width ``w``) are still resolved.
+        Accuracy: truncation ``~(h/ℓ)⁴`` with ``ℓ`` the shortest length scale of φ in stretch,
+        round-off ``~1e-16·max|f|/(h·max|f'|)``; with the default step and ``ℓ ≳ 0.02`` both are
+        below ~1e-8 relative, so a correct smooth energy gives ``max_error < 1e-6`` (a cubic
+        spline, whose φ''' jumps at its knots, ~1e-6 on ``d2phi``). Samples are moved
+        ``2h`` inside the domain; kinked energies should be checked away from their kink.
         """
         lo, hi = self.domain
         if lam is None:
-            lam = np.linspace(lo, hi, 203)[1:-1]
+            a, b = max(lo, self.CHECK_RANGE[0]), min(hi, self.CHECK_RANGE[1])
+            if not a < b:
+                a, b = lo, hi
+            if not (np.isfinite(a) and np.isfinite(b)):
+                raise ValueError(f"domain {self.domain} is unbounded: pass the stretches lam")
+            lam = np.linspace(a, b, 203)[1:-1]
         lam = as_array(lam)
-        h = 1e-3 * (hi - lo)
+        span = float(np.max(lam) - np.min(lam)) if lam.size > 1 else 0.0
+        h = step * (span if span > 0 else max(abs(float(np.max(lam))), 1.0))
         lam = np.clip(lam, lo + 2 * h, hi - 2 * h)
         shape = (-1,) + (1,) * len(self.batch_shape)
         x = lam.reshape(shape)

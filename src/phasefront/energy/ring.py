@@ -9,8 +9,8 @@
   ``w_b``: ``φ_b = −W_b/2 (1 + tanh((λ_b − λ)/w_b))``. It makes φ nonconvex.
 - ``φ_f`` (:class:`FrictionWork`): the work dissipated by inter-particle friction, a constant
   resistance ``p_f``: ``φ_f = p_f (1 − λ)``. It shifts the transformation pressure by ``p_f``
-  and leaves ``λ_L``, ``λ_H`` unchanged; with ``p_f = 0`` the defaults give ``p_t ≈ 0``, the
-  paper's point that ``p_t ≠ 0`` comes from friction.
+  and leaves ``λ_L``, ``λ_H`` unchanged; with ``p_f = 0`` the defaults give ``p_t0 ≈ 112 Pa``,
+  small against ``p_f = 1.9 kPa``: the paper's point that ``p_t ≠ 0`` comes from friction.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ class RingTangent(Energy):
         Stretch of close packing, ``0 < λ_c < 1`` (ρ0/ρ_max).
     """
 
-    E_t: ArrayLike = 60e3
+    E_t: ArrayLike = 4.0e3
     lam_c: ArrayLike = 0.62
 
     model = "ring_tangent"
@@ -88,9 +88,9 @@ class BucklingRelaxation(Energy):
         Width of the buckling range in stretch.
     """
 
-    W_b: ArrayLike = 1.2e3
-    lam_b: ArrayLike = 0.86
-    w_b: ArrayLike = 0.03
+    W_b: ArrayLike = 150.0
+    lam_b: ArrayLike = 0.82
+    w_b: ArrayLike = 0.045
 
     model = "buckling"
 
@@ -125,7 +125,7 @@ class FrictionWork(Energy):
     rate-independent dissipation acting only while the material compacts (physics.md §8).
     """
 
-    p_f: ArrayLike = 2.0e3
+    p_f: ArrayLike = 1.9e3
 
     model = "friction"
 
@@ -156,10 +156,13 @@ class RingBuckling(Energy):
 
     Defaults describe a plausible version of the paper's experiment: monosized wet glass beads
     poured into an open packing (solid fraction ≈ 0.38, so ρ0 ≈ 950 kg/m³ with ρ_s = 2500
-    kg/m³), close packing at solid fraction ≈ 0.61 (``λ_c = 0.62``), an initial modulus of 60 kPa,
-    rings that buckle around 14 % compaction releasing 1.2 kJ/m³, and a frictional resistance of
-    2 kPa, giving ``p_t`` ≈ 2 kPa (kPa range), ``λ_L`` ≈ 0.93 and ``λ_H`` ≈ 0.77 (see
-    :func:`phasefront.maxwell` for exact values).
+    kg/m³), close packing at solid fraction ≈ 0.61 (``λ_c = 0.62``), an initial modulus of
+    4 kPa, rings that buckle around 18 % compaction (``λ_b = 0.82``, width 0.045) releasing
+    150 J/m³, and a frictional resistance ``p_f`` of 1.9 kPa. The Maxwell construction
+    (:func:`phasefront.maxwell`) then gives ``p_t ≈ 2.01 kPa``, ``λ_L ≈ 0.972``,
+    ``λ_H ≈ 0.805`` (ρ_L ≈ 977, ρ_H ≈ 1180 kg/m³), spinodal pressures ≈ 2.26 and 1.54 kPa
+    (the pressure never turns tensile on the searched range), ``min φ'' ≈ −17.6 kPa``; the
+    stored part alone (:meth:`split_dissipation`) transforms at ``p_t0 ≈ 112 Pa ≪ p_f``.
 
     Parameters
     ----------
@@ -171,12 +174,12 @@ class RingBuckling(Energy):
         Frictional resistance (:class:`FrictionWork`), Pa.
     """
 
-    E_t: ArrayLike = 60e3
+    E_t: ArrayLike = 4.0e3
     lam_c: ArrayLike = 0.62
-    W_b: ArrayLike = 1.2e3
-    lam_b: ArrayLike = 0.86
-    w_b: ArrayLike = 0.03
-    p_f: ArrayLike = 2.0e3
+    W_b: ArrayLike = 150.0
+    lam_b: ArrayLike = 0.82
+    w_b: ArrayLike = 0.045
+    p_f: ArrayLike = 1.9e3
 
     model = "ring_buckling"
 
