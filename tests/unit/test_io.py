@@ -89,7 +89,7 @@ def test_atomic_path_without_writing_raises_and_keeps_old(tmp_path: Path) -> Non
 
 
 # ---------------------------------------------------------------- history
-def test_history_round_trip_is_exact(tmp_path: Path, ) -> None:
+def test_history_round_trip_is_exact(tmp_path: Path) -> None:
     rng = np.random.default_rng(7)
     values = rng.standard_normal((50, 3)) * 10.0 ** rng.integers(-300, 300, (50, 3))
     values[0] = [np.nan, np.inf, -np.inf]
@@ -103,8 +103,7 @@ def test_history_round_trip_is_exact(tmp_path: Path, ) -> None:
     for j, name in enumerate(data):
         got, want = data[name], values[:, j]
         assert got.dtype == np.float64
-        assert got.tobytes() == want.tobytes() or np.array_equal(got, want, equal_nan=True)
-        assert np.array_equal(np.signbit(got), np.signbit(want))
+        assert got.tobytes() == want.tobytes(), name  # bit-exact, incl. -0.0 and subnormals
     assert (tmp_path / "h.csv").read_text().splitlines()[0] == "t,front,energy"
 
 

@@ -57,10 +57,10 @@ def _as_dataset(source: StrPath | pv.DataSet | meshio.Mesh) -> pv.DataSet:
 
 
 def _is_line_mesh(mesh: pv.DataSet) -> bool:
-    if mesh.n_cells == 0:
+    """True for an unstructured grid made only of 2-node line cells (a 1D column)."""
+    if mesh.n_cells == 0 or not hasattr(mesh, "celltypes"):
         return False
-    types = np.unique(np.asarray(mesh.celltypes)) if hasattr(mesh, "celltypes") else None
-    return types is not None and types.tolist() == [_VTK_LINE]
+    return bool(np.unique(np.asarray(mesh.celltypes)).tolist() == [_VTK_LINE])
 
 
 def _warp(mesh: pv.DataSet, displacement: str, line_axis: int | None) -> pv.DataSet:
@@ -90,8 +90,7 @@ def _strip(mesh: pv.DataSet, axis: int, width: float) -> pv.UnstructuredGrid:
     """Turn line cells into a strip of quads ``width`` wide across ``axis`` (in the x–y plane)."""
     pv = _pyvista()
     n = mesh.n_points
-    lines = np.asarray(mesh.cells_dict[_VTK_LINE]) if hasattr(mesh, "cells_dict") \
-        else np.asarray(mesh.lines).reshape(-1, 3)[:, 1:]
+    lines = np.asarray(mesh.cells_dict[_VTK_LINE])
     offset = np.zeros(3)
     offset[1 - axis] = width
     pts = np.asarray(mesh.points, dtype=float)
@@ -108,12 +107,10 @@ def _strip(mesh: pv.DataSet, axis: int, width: float) -> pv.UnstructuredGrid:
 def _prepare(source: StrPath | pv.DataSet | meshio.Mesh, warp: bool,
              displacement: str) -> pv.DataSet:
     mesh = _as_dataset(source)
-    line = _is_line_mesh(mesh)
-    axis = _line_axis(mesh) if line else None
+    axis = _line_axis(mesh) if _is_line_mesh(mesh) else None
     if warp:
         mesh = _warp(mesh, displacement, axis)
-    if line:
-        assert axis is not None
+    if axis is not None:
         b = mesh.bounds
         length = max(b[2 * axis + 1] - b[2 * axis], 1e-300)
         mesh = _strip(mesh, axis, _STRIP_WIDTH * length)
