@@ -27,8 +27,8 @@ __all__ = ["solve_frictionless_step"]
 Array = NDArray[np.float64]
 
 
-def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Array, guess: Array,
-                            P_guess: float, dt: float, control: Control, p_scale: float,
+def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Array,
+                            lam_s: Array | None, guess: Array, P_guess: float, dt: float, control: Control, p_scale: float,
                             tol: float, max_iter: int, domain: tuple[float, float]) -> NewtonResult:
     """Newton solve of one backward-Euler step; ``z = [λ_0 … λ_N, P]``.
 
@@ -46,7 +46,7 @@ def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Arra
     def evaluate(z: Array) -> tuple[Array, tuple[Array, Array, float]]:
         lam = z[:n]
         P = z[n] if displacement else control.value
-        s, ds = law.stress(lam, lam_n, dt)
+        s, ds = law.stress(lam, lam_n, lam_s, dt)
         R = m * (s + P) + kappa * grid.laplacian(lam)
         r = np.empty(n + 1)
         r[:n] = R / (m * p_scale)

@@ -48,6 +48,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps:
     h = grid.h
     m = grid.weights
     lam_n, u_n = state_n["lam"], state_n["u"]
+    lam_s = state_n.get("lam_s")
     kdiag = kappa * grid.stiffness_diagonal
     displacement = control.kind == "displacement"
     lo, hi = domain
@@ -72,7 +73,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps:
 
     def evaluate(z: Array) -> tuple[Array, tuple]:
         lam, p, u = unpack(z)
-        s, ds = law.stress(lam, lam_n, dt)
+        s, ds = law.stress(lam, lam_n, lam_s, dt)
         sg, dsg = smooth_sign((u - u_n) / dt, v_eps)
         g = lam * p * sg
         F = np.empty(size)

@@ -88,9 +88,7 @@ class ColumnModel:
             shift = het.amplitude * random_field(self.grid.X, ell, het.seed)
         self.shift = shift
         v = sc.ram.velocity or sc.ram.DEFAULT_VELOCITY
-        self.rate_scale = v / sc.geometry.height
-        self.law = LocalLaw(stored, shift, self.eta, self.p_f,
-                            sc.numerics.dissipation_rate * self.rate_scale)
+        self.law = LocalLaw(stored, shift, self.eta, self.p_f, sc.numerics.resistance_stretch)
         self.v_eps = sc.numerics.friction_velocity * v
         self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
         self.lam_mid = 0.5 * (self.mx.lam_L + self.mx.lam_H)
@@ -135,6 +133,10 @@ class ColumnModel:
             "resistance_dissipation": 0.0,
         }
         state["stored_energy0"] = self.stored_energy(lam)
+        if self.p_f > 0.0:
+            # Maxwell start: the resistance is fully mobilised (as just after compaction);
+            # relaxed start: nothing mobilised.
+            state["lam_s"] = lam + (self.law.w if sc.initial.state == "maxwell" else 0.0)
         return state
 
     def stored_energy(self, lam: Array) -> float:
@@ -147,16 +149,21 @@ class ColumnModel:
         tol, max_it = self.scene.numerics.newton_tol, self.scene.numerics.max_newton
         # Predictor: linear extrapolation of the last step (helps Newton along a moving front).
         guess_lam = lam_n
+        if control.kind == "displacement":  # uniform compaction meeting the new ram position
+            guess_lam = lam_n - (control.value - state["d"]) / g.length
         if state["dt"] > 0 and "lam_prev" in state:
             guess_lam = lam_n + (dt / state["dt"]) * (lam_n - state["lam_prev"])
-            if not np.all((guess_lam > self.domain[0]) & (guess_lam < self.domain[1])):
-                guess_lam = lam_n
+        if not np.all((guess_lam > self.domain[0]) & (guess_lam < self.domain[1])):
+            guess_lam = lam_n
         if self.c == 0.0:
-            res = solve_frictionless_step(g, self.law, self.kappa, lam_n, guess_lam, state["P"], dt,
-                                          control, self.p_scale, tol, max_it, self.domain)
+            lam_s = state.get("lam_s")
+            res = solve_frictionless_step(g, self.law, self.kappa, lam_n, lam_s, guess_lam,
+                                          state["P"], dt, control, self.p_scale, tol, max_it,
+                                          self.domain)
             if not res.converged and guess_lam is not lam_n:
-                res = solve_frictionless_step(g, self.law, self.kappa, lam_n, lam_n, state["P"], dt,
-                                              control, self.p_scale, tol, max_it, self.domain)
+                res = solve_frictionless_step(g, self.law, self.kappa, lam_n, lam_s, lam_n,
+                                              state["P"], dt, control, self.p_scale, tol, max_it,
+                                              self.domain)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam = res.z[: g.nodes]
@@ -165,11 +172,13 @@ class ColumnModel:
             p = np.full(g.nodes, P)
             u = d + g.cumulative(lam - 1.0)
         else:
-            guess = {"lam": guess_lam, "p": state["p"], "u": state["u"]}
+            d_guess = control.value if control.kind == "displacement" else state["d"]
+            guess = {"lam": guess_lam, "p": state["p"],
+                     "u": d_guess + g.cumulative(guess_lam - 1.0)}
             res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, state, guess, dt,
                                      control, self.p_scale, tol, max_it, self.domain)
             if not res.converged and guess_lam is not lam_n:
-                guess["lam"] = lam_n
+                guess = {"lam": lam_n, "p": state["p"], "u": state["u"]}
                 res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, state, guess,
                                          dt, control, self.p_scale, tol, max_it, self.domain)
             if not res.converged:
@@ -185,7 +194,8 @@ class ColumnModel:
         g = self.grid
         lam_n = state["lam"]
         visc = g.integral(self.eta * (lam - lam_n) ** 2 / dt)
-        resist = g.integral(self.law.resistance_work(lam, lam_n, dt))
+        lam_s = state.get("lam_s")
+        resist = g.integral(self.law.resistance(lam, lam_s) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
             from .janssen import smooth_sign
@@ -199,6 +209,7 @@ class ColumnModel:
             "wall_dissipation": state["wall_dissipation"] + wall,
             "resistance_dissipation": state["resistance_dissipation"] + resist,
             "stored_energy0": state["stored_energy0"],
+            **({"lam_s": self.law.slider_update(lam, lam_s)} if lam_s is not None else {}),
         }
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
@@ -246,7 +257,7 @@ class ColumnModel:
         pts = g.X[:, None]
         cells = [("line", np.column_stack((np.arange(g.elements), np.arange(1, g.nodes))))]
         return Frame(pts, cells, {
-            "displacement": state["u"][:, None],
+            "displacement": np.column_stack((state["u"], np.zeros(g.nodes), np.zeros(g.nodes))),
             "stretch": lam,
             "density": rho0 / lam,
             "pressure": state["p"],

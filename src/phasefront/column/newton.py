@@ -59,6 +59,17 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
                     f_try = float(np.dot(r_try, r_try))
                     if f_try <= (1.0 - 1e-4 * alpha) * f:
                         break
+                    if alpha == 1.0:
+                        # Watchdog: a full step may first raise |r| (e.g. where a switch-like
+                        # term was flat at z); accept it if one more full step then lowers it.
+                        dz2 = direction(trial, data_try)
+                        trial2 = trial + dz2
+                        if np.all(np.isfinite(dz2)) and admissible(trial2):
+                            r2, data2 = evaluate(trial2)
+                            f2 = float(np.dot(r2, r2))
+                            if np.all(np.isfinite(r2)) and f2 <= (1.0 - 1e-4) * f:
+                                trial, r_try, data_try, f_try = trial2, r2, data2, f2
+                                break
             alpha *= 0.5
             if alpha < 2.0**-14:
                 return NewtonResult(z, False, it, float(np.max(np.abs(r))), "line_search")

@@ -167,8 +167,9 @@ class Numerics:
     max_steps: int = key(200000, "time steps before the run stops", check=integer_at_least(1))
     friction_velocity: float = key(1e-3, "regularisation of sgn(u_t) for wall friction, relative "
                                    "to the ram speed", check=positive)
-    dissipation_rate: float = key(1e-3, "regularisation of the friction dissipation's on/off in "
-                                  "λ_t, relative to the loading rate v/L", check=positive)
+    resistance_stretch: float = key(2e-4, "stretch over which the friction resistance p_f is "
+                                    "mobilised (its elastic regularisation; exact as it → 0)",
+                                    check=positive)
     checkpoint_every: int = key(0, "write a checkpoint every N steps (0: only at the end and on "
                                 "interruption)", check=integer_at_least(0))
 

@@ -75,6 +75,11 @@ class HistoryTracker:
         return {k: np.array([r.get(k, np.nan) for r in self.rows], dtype=float) for k in keys}
 
 
+def _axial(u: np.ndarray) -> np.ndarray:
+    """The displacement as stored in snapshots: the axial component in 1D, all of it in 2D."""
+    return u[:, 0].copy() if u.ndim == 2 and not np.any(u[:, 1:]) else u.copy()
+
+
 class SnapshotTracker:
     """Node fields ``X, lam, u, p, rho`` in memory at every output time."""
 
@@ -87,7 +92,7 @@ class SnapshotTracker:
         pd = fr.point_data
         self.snapshots.append(Snapshot(float(state["t"]), {
             "X": fr.points[:, 0].copy() if fr.points.shape[1] == 1 else fr.points.copy(),
-            "lam": np.array(pd["stretch"]), "u": np.array(pd["displacement"]).squeeze(),
+            "lam": np.array(pd["stretch"]), "u": _axial(np.asarray(pd["displacement"])),
             "p": np.array(pd["pressure"]), "rho": np.array(pd["density"]),
         }))
 
