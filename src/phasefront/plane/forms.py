@@ -1,0 +1,146 @@
+"""Pointwise constitutive kernels of the 2D incremental potential (vectorised over quadrature
+points).
+
+The backward-Euler step from ``t_n`` to ``t = t_n + Δt`` minimises over ``(u, θ)``
+
+``Π = ∫ [ψ_v(J, θ) + W_s(F)] dV + ∫ κ/2 |∇θ|² dV`` (+ non-potential wall friction), with
+
+``ψ_v = φ_s(J) − a ξ (J − 1) + η/(2Δt) (J − J_n)² + p_f w Γ((J_s − J)/w) + H_θ/2 (θ − J)²``
+
+- ``J = det F`` (the stretch λ of the 1D model), ``φ_s`` the stored energy (Pa),
+- ``a ξ(X)`` the heterogeneity (Pa), ``η`` the viscosity (Pa·s),
+- ``p_f`` the rate-independent frictional resistance acting only while compacting, regularised
+  elastically exactly as the 1D column does (:mod:`phasefront.column.local`): a slider of
+  stretch ``J_s`` (internal variable per quadrature point) behind a spring of stiffness
+  ``p_f/w``: resistance ``r = p_f g(x)``, ``x = (J_s − J)/w``, ``g`` a C¹-rounded clip to
+  ``[0, 1]``, potential ``p_f w Γ(x)`` (``Γ' = g``); after a step ``J_s ← J + w g``
+  (``w`` = ``numerics.resistance_stretch``),
+- ``θ`` the micromorphic stretch with penalty ``H_θ`` (Pa) and capillarity ``κ`` (Pa·m²),
+- ``W_s = G/2 (I₁ J^{−β} − m)`` the isochoric shear energy: plane ``I₁ = tr C`` (2×2),
+  ``β = 1``, ``m = 2``; axisymmetric ``I₁ = tr C`` (3×3), ``β = 2/3``, ``m = 3``.
+
+Outputs per quadrature point: the first Piola stress ``P_k = ∂(ψ_v + W_s)/∂F_k``, the tangent
+``A_kl``, the volumetric stress ``s = ∂ψ_v/∂J`` (Pa; the 1D nominal stress), its derivative
+``k = ∂²ψ_v/∂J²``, and the θ coupling ``∂s/∂θ = −H_θ``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..column.local import rounded_clip
+from ..energy import Energy
+
+__all__ = ["Material2D", "PointResponse", "jacobian", "point_response"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Material2D:
+    """Parameters of the 2D constitutive law (SI units; see module docstring)."""
+
+    stored: Energy
+    p_f: float
+    viscosity: float
+    capillarity: float
+    shear_modulus: float
+    penalty: float
+    resistance_stretch: float
+    axisymmetric: bool
+
+
+@dataclass
+class PointResponse:
+    """Stress and tangent at the quadrature points (arrays ``(ne, nq, ...)``)."""
+
+    J: FloatArray
+    s: FloatArray
+    k: FloatArray
+    cof: FloatArray
+    P: FloatArray
+    A: FloatArray
+    energy: FloatArray
+
+
+def jacobian(F: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``J = det F``, its gradient ``∂J/∂F_k`` and Hessian ``∂²J/∂F_k∂F_l``.
+
+    ``F`` has components ``(xx, xy, yx, yy[, θθ])`` on its last axis.
+    """
+    nF = F.shape[-1]
+    f33 = F[..., 4] if nF == 5 else np.ones(F.shape[:-1])
+    J2 = F[..., 0] * F[..., 3] - F[..., 1] * F[..., 2]
+    cof = np.empty_like(F)
+    cof[..., 0], cof[..., 1] = F[..., 3] * f33, -F[..., 2] * f33
+    cof[..., 2], cof[..., 3] = -F[..., 1] * f33, F[..., 0] * f33
+    H = np.zeros(F.shape + (nF,))
+    H[..., 0, 3] = H[..., 3, 0] = f33
+    H[..., 1, 2] = H[..., 2, 1] = -f33
+    if nF == 5:
+        cof[..., 4] = J2
+        H[..., 0, 4] = H[..., 4, 0] = F[..., 3]
+        H[..., 3, 4] = H[..., 4, 3] = F[..., 0]
+        H[..., 1, 4] = H[..., 4, 1] = -F[..., 2]
+        H[..., 2, 4] = H[..., 4, 2] = -F[..., 1]
+    return J2 * f33, cof, H
+
+
+def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: FloatArray,
+                   dt: float, xi_shift: FloatArray | float = 0.0,
+                   want_tangent: bool = True, J_s: FloatArray | None = None) -> PointResponse:
+    """Evaluate ``ψ_v + W_s``, ``P``, ``A`` at the quadrature points.
+
+    Parameters
+    ----------
+    F
+        Deformation gradient components ``(ne, nq, nF)``.
+    theta
+        Micromorphic stretch interpolated to the quadrature points ``(ne, nq)``.
+    J_n
+        ``J`` of the previous step ``(ne, nq)``.
+    dt
+        Time step, s.
+    xi_shift
+        ``a ξ(X)`` at the quadrature points, Pa.
+    J_s
+        Slider stretch of the frictional resistance ``(ne, nq)`` (``None``: no resistance).
+    """
+    J, cof, HJ = jacobian(F)
+    rate = (J - J_n) / dt
+    H = mat.penalty
+    eta = mat.viscosity
+    with np.errstate(invalid="ignore", divide="ignore"):
+        phi = mat.stored.phi(J)
+        s = mat.stored.dphi(J) - xi_shift + eta * rate + H * (J - theta)
+        k = mat.stored.d2phi(J) + eta / dt + H
+    energy = (phi - xi_shift * (J - 1) + 0.5 * eta * dt * rate**2 + 0.5 * H * (theta - J) ** 2)
+    if mat.p_f > 0 and J_s is not None:
+        w = mat.resistance_stretch
+        G_, g, dg = rounded_clip((J_s - J) / w)
+        s = s - mat.p_f * g
+        k = k + (mat.p_f / w) * dg
+        energy = energy + mat.p_f * w * G_
+    P = s[..., None] * cof
+    A = (k[..., None, None] * cof[..., :, None] * cof[..., None, :]
+         + s[..., None, None] * HJ) if want_tangent else np.zeros(0)
+    G = mat.shear_modulus
+    if G > 0:
+        beta, m = (2.0 / 3.0, 3.0) if mat.axisymmetric else (1.0, 2.0)
+        I1 = (F**2).sum(-1)
+        Jb = J ** (-beta)
+        energy = energy + 0.5 * G * (I1 * Jb - m)
+        P = P + 0.5 * G * (2 * F * Jb[..., None] - beta * (I1 * Jb / J)[..., None] * cof)
+        if want_tangent:
+            nF = F.shape[-1]
+            c1 = (G * Jb)[..., None, None]
+            c2 = (G * beta * Jb / J)[..., None, None]
+            c3 = (0.5 * G * beta * (beta + 1) * I1 * Jb / J**2)[..., None, None]
+            c4 = (0.5 * G * beta * I1 * Jb / J)[..., None, None]
+            A = (A + c1 * np.eye(nF)
+                 - c2 * (F[..., :, None] * cof[..., None, :] + cof[..., :, None] * F[..., None, :])
+                 + c3 * cof[..., :, None] * cof[..., None, :] - c4 * HJ)
+    return PointResponse(J, s, k, cof, P, A, energy)
