@@ -12,13 +12,13 @@ The exact Jacobian is ``(1/η)[−diag φ'' + κ Δ_h + (1/cells) 𝟙 φ''ᵀ]`
 rank-1 term. ``solve_ivp``'s BDF factorises ``I − c J`` with ``splu`` (sparse) or ``lu_factor``
 (dense) and has no hook for a low-rank update, so the options are (``jacobian=``):
 
-``"tridiagonal"`` (default)
+``"tridiagonal"``
     analytic sparse tridiagonal Jacobian, rank-1 term dropped (an inexact Newton matrix; BDF's
     simplified Newton still converges since the dropped term is ``O(1/cells)`` per entry).
 ``"sparsity"``
     ``jac_sparsity=`` tridiagonal pattern, finite-difference Jacobian by column groups. The
     rank-1 coupling leaks into every group: each diagonal entry picks up about ``mean φ''/3η``.
-``"dense"``
+``"dense"`` (default)
     exact dense Jacobian (``O(cells³)`` LU).
 ``"none"``
     dense finite-difference Jacobian (solve_ivp's default; what a hurried user gets).
@@ -50,7 +50,7 @@ def laplacian(cells: int, h: float) -> sparse.csr_matrix:
 
 
 def solve_mol_scipy(problem: ColumnProblem, cells: int, rtol: float, t_end: float | None = None,
-                    *, jacobian: JacobianOption = "tridiagonal", atol: float | None = None,
+                    *, jacobian: JacobianOption = "dense", atol: float | None = None,
                     outputs: int = 401) -> PeerResult:
     """Integrate the column with ``solve_ivp(method="BDF")``.
 
