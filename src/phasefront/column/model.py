@@ -143,9 +143,29 @@ class ColumnModel:
         """``∫ φ_stored dX + κ/2 ∫ λ_X² dX`` per unit cross-section (J/m²)."""
         return self.grid.integral(self.law.stored(lam)) + self.kappa * self.grid.gradient_energy(lam)
 
+    @property
+    def order(self) -> int:
+        """Order of the time integration (the driver's step-size exponent is 1/(order + 1))."""
+        return 2 if self.scene.numerics.scheme == "bdf2" else 1
+
+    def history_point(self, state: State, dt: float) -> tuple[Array, Array, float]:
+        """``(λ*, u*, Δt*)`` such that the scheme's rate is ``(λ − λ*)/Δt*``.
+
+        Backward Euler: ``λ* = λ_n``, ``Δt* = Δt``. Variable-step BDF2 with ``ω = Δt/Δt_n``:
+        ``λ_t ≈ [(1+2ω) λ − (1+ω)² λ_n + ω² λ_{n−1}] / (Δt (1+ω))``, i.e.
+        ``Δt* = Δt (1+ω)/(1+2ω)``, ``λ* = [(1+ω)² λ_n − ω² λ_{n−1}]/(1+2ω)`` (same for u).
+        The first step, without a previous one, is backward Euler.
+        """
+        if self.order == 1 or state["dt"] <= 0.0 or "lam_prev" not in state:
+            return state["lam"], state["u"], dt
+        w = dt / state["dt"]
+        a, b, c = (1 + w) ** 2 / (1 + 2 * w), w * w / (1 + 2 * w), dt * (1 + w) / (1 + 2 * w)
+        return a * state["lam"] - b * state["lam_prev"], a * state["u"] - b * state["u_prev"], c
+
     def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
         g = self.grid
         lam_n = state["lam"]
+        lam_star, u_star, dt_eff = self.history_point(state, dt)
         tol, max_it = self.scene.numerics.newton_tol, self.scene.numerics.max_newton
         # Predictor: linear extrapolation of the last step (helps Newton along a moving front).
         guess_lam = lam_n
@@ -157,13 +177,13 @@ class ColumnModel:
             guess_lam = lam_n
         if self.c == 0.0:
             lam_s = state.get("lam_s")
-            res = solve_frictionless_step(g, self.law, self.kappa, lam_n, lam_s, guess_lam,
-                                          state["P"], dt, control, self.p_scale, tol, max_it,
+            res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess_lam,
+                                          state["P"], dt_eff, control, self.p_scale, tol, max_it,
                                           self.domain)
             if not res.converged and guess_lam is not lam_n:
-                res = solve_frictionless_step(g, self.law, self.kappa, lam_n, lam_s, lam_n,
-                                              state["P"], dt, control, self.p_scale, tol, max_it,
-                                              self.domain)
+                res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, lam_n,
+                                              state["P"], dt_eff, control, self.p_scale, tol,
+                                              max_it, self.domain)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam = res.z[: g.nodes]
@@ -175,12 +195,13 @@ class ColumnModel:
             d_guess = control.value if control.kind == "displacement" else state["d"]
             guess = {"lam": guess_lam, "p": state["p"],
                      "u": d_guess + g.cumulative(guess_lam - 1.0)}
-            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, state, guess, dt,
-                                     control, self.p_scale, tol, max_it, self.domain)
+            hist = {"lam": lam_star, "u": u_star, "lam_s": state.get("lam_s")}
+            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, hist, guess,
+                                     dt_eff, control, self.p_scale, tol, max_it, self.domain)
             if not res.converged and guess_lam is not lam_n:
                 guess = {"lam": lam_n, "p": state["p"], "u": state["u"]}
-                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, state, guess,
-                                         dt, control, self.p_scale, tol, max_it, self.domain)
+                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, hist, guess,
+                                         dt_eff, control, self.p_scale, tol, max_it, self.domain)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
@@ -193,31 +214,54 @@ class ColumnModel:
         """New state with the energy-budget accumulators updated over the step."""
         g = self.grid
         lam_n = state["lam"]
-        visc = g.integral(self.eta * (lam - lam_n) ** 2 / dt)
+        lam_star, u_star, dt_eff = self.history_point(state, dt)
+        visc = g.integral(self.eta * (lam - lam_star) / dt_eff * (lam - lam_n))
         lam_s = state.get("lam_s")
         resist = g.integral(self.law.resistance(lam, lam_s) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
             from .janssen import smooth_sign
 
-            sg, _ = smooth_sign((u - state["u"]) / dt, self.v_eps)
+            sg, _ = smooth_sign((u - u_star) / dt_eff, self.v_eps)
             wall = g.integral(self.c * lam * p * sg * (u - state["u"]))
-        return {
-            "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P, "lam_prev": lam_n,
+        new: State = {
+            "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
+            "lam_prev": lam_n, "u_prev": state["u"],
             "ram_work": state["ram_work"] + P * (d - state["d"]),
             "viscous_dissipation": state["viscous_dissipation"] + visc,
             "wall_dissipation": state["wall_dissipation"] + wall,
             "resistance_dissipation": state["resistance_dissipation"] + resist,
             "stored_energy0": state["stored_energy0"],
-            **({"lam_s": self.law.slider_update(lam, lam_s)} if lam_s is not None else {}),
         }
+        if lam_s is not None:
+            new["lam_s"] = self.law.slider_update(lam, lam_s)
+        if "lam_prev" in state:
+            new["lam_prev2"] = state["lam_prev"]
+        return new
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
-        """``Δt/(Δt + Δt_old) · max |λ − λ_pred|``: backward Euler's local error in λ."""
-        if older is None or old["dt"] <= 0.0:
+        """Local time error of the step in λ (max over nodes), by Milne's device.
+
+        Backward Euler: ``Δt/(Δt + Δt_n) · max |λ − λ_pred|`` with the linear extrapolation
+        ``λ_pred`` of the last two states. BDF2: ``(2/11) max |λ − λ_pred|`` with the quadratic
+        extrapolation of the last three (the ratio of BDF2's error constant 2/9 to that of the
+        extrapolation, 1, plus its own).
+        """
+        if old["dt"] <= 0.0 or "lam_prev" not in old:
             return 0.0
+        t1, t0 = new["t"], old["t"]
+        tm = t0 - old["dt"]
+        if self.order == 2 and "lam_prev" in old and "lam_prev2" in old and older is not None \
+                and older["dt"] > 0.0:
+            tmm = tm - older["dt"]
+            y0, ym, ymm = old["lam"], old["lam_prev"], old["lam_prev2"]
+            l0 = (t1 - tm) * (t1 - tmm) / ((t0 - tm) * (t0 - tmm))
+            lm = (t1 - t0) * (t1 - tmm) / ((tm - t0) * (tm - tmm))
+            lmm = (t1 - t0) * (t1 - tm) / ((tmm - t0) * (tmm - tm))
+            pred = l0 * y0 + lm * ym + lmm * ymm
+            return float(2.0 / 11.0 * np.max(np.abs(new["lam"] - pred)))
         dt, dt_old = new["dt"], old["dt"]
-        pred = old["lam"] + (dt / dt_old) * (old["lam"] - older["lam"])
+        pred = old["lam"] + (dt / dt_old) * (old["lam"] - old["lam_prev"])
         return float(dt / (dt + dt_old) * np.max(np.abs(new["lam"] - pred)))
 
     def diagnostics(self, state: State) -> dict[str, float]:

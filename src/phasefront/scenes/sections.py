@@ -155,7 +155,9 @@ class Numerics:
 
     method: str = key("banded", "1D assembly: banded (fast, vectorised) or skfem (reference)",
                       check=one_of("banded", "skfem"))
-    rtol: float = key(2e-3, "local time-error tolerance on λ per step (backward Euler estimate)",
+    scheme: str = key("bdf2", "time integration: bdf2 (variable-step, 2nd order) or euler "
+                      "(backward Euler, 1st order)", check=one_of("bdf2", "euler"))
+    rtol: float = key(2e-3, "local time-error tolerance on λ per step (max over nodes)",
                       check=positive)
     dt_initial: float | None = key(None, "first time step (default from the ram speed)", "s",
                                    optional(positive))

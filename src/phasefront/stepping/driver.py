@@ -3,7 +3,8 @@
 Each step the driver asks the ram protocol for the control at ``t + Δt``, lets the model solve
 the step, and accepts it when Newton converged and the model's local error estimate (in λ) is
 below ``rtol``; otherwise it cuts ``Δt`` (×¼ on a Newton failure, by the error ratio on a large
-error) and retries. Accepted steps grow ``Δt`` by ``0.9 √(rtol/err)`` (at most ×2): long steps
+error) and retries. Accepted steps grow ``Δt`` by ``0.9 (rtol/err)^(1/(q+1))`` (q the order of
+the scheme; at most ×2): long steps
 while nothing transforms, short ones while a front crosses nodes or a nucleus forms. Steps end
 exactly on ram breakpoints and output times. Failure never raises: the run stops with a
 ``stop_reason`` and everything accepted so far is kept.
@@ -119,12 +120,14 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
             err = math.inf
         if err > controls.rtol and dt > controls.dt_min:
             ds.rejected += 1
-            ds.dt_next = dt * max(0.2, 0.9 * math.sqrt(controls.rtol / err))
+            ds.dt_next = dt * max(0.2, 0.9 * (controls.rtol / err) ** (1.0 / (1.0 + getattr(
+                model, "order", 1))))
             continue
         ds.older, ds.state = ds.state, outcome.state
         ds.step += 1
         ds.newton_iterations += outcome.iterations
-        grow = 2.0 if err == 0.0 else min(2.0, max(0.2, 0.9 * math.sqrt(controls.rtol / err)))
+        expo = 1.0 / (1.0 + getattr(model, "order", 1))
+        grow = 2.0 if err == 0.0 else min(2.0, max(0.2, 0.9 * (controls.rtol / err) ** expo))
         if outcome.iterations > 10:
             grow = min(grow, 1.0)
         proposed = min(ds.dt_next, controls.dt_max)
