@@ -199,16 +199,17 @@ def sharp_interface_reference(energy: Energy, mx: MaxwellResult, c: float, heigh
     # front regime: X_f(d) by interpolation, then Newton on d(X_f) = d with the dense output
     # (d'(X_f) = λ_L(L − X_f) − λ_H(X_f))
     front = (dq >= d_front[0]) & (dq <= d_front[-1])
-    X = np.interp(dq[front], d_front, Xf)
-    for _ in range(6):
-        yh, yl = solH.sol(X), solL.sol(L - X)
-        res = L + yh[1] - yl[1] - dq[front]
-        X = np.clip(X - res / (yl[0] - yh[0]), 0.0, L)
-    yh = solH.sol(X)
     p_ram = np.full(dq.shape, np.nan)
     x_f = np.full(dq.shape, np.nan)
     X_f = np.full(dq.shape, np.nan)
-    p_ram[front], x_f[front], X_f[front] = energy.pressure(yh[0]), -yh[1], X
+    if np.any(front):
+        X = np.interp(dq[front], d_front, Xf)
+        for _ in range(6):
+            yh, yl = solH.sol(X), solL.sol(L - X)
+            res = L + yh[1] - yl[1] - dq[front]
+            X = np.clip(X - res / (yl[0] - yh[0]), 0.0, L)
+        yh = solH.sol(X)
+        p_ram[front], x_f[front], X_f[front] = energy.pressure(yh[0]), -yh[1], X
     pre = (dq < d_front[0]) & (dq >= (d_pre[0] if d_pre.size else d_front[0]))
     if d_pre.size:
         p_ram[pre] = np.interp(dq[pre], np.r_[d_pre, d_front[0]], np.r_[p_pre, p_t])
