@@ -5,8 +5,13 @@ Unknowns at every node: stretch ``λ_i``, pressure ``p_i`` and displacement ``u_
 
 - constitutive (P1, nodal quadrature): ``m_i (σ_i + p_i) + κ (K λ)_i = 0``;
 - equilibrium on each element, trapezoidal: ``p_{i+1} − p_i + c h/2 (g_i + g_{i+1}) = 0`` with
-  ``g = λ p S_v(u_t)``, the Janssen wall friction ``dp/dX = −c λ p sgn(u_t)``, ``c = μ K P/A``,
-  ``S_v(w) = w/√(w² + v_ε²)`` a smooth sign (exact as ``v_ε → 0``), ``u_t = (u − u_n)/Δt``;
+  ``g = λ p q``, the Janssen wall friction ``dp/dX = −c λ p sgn(u_t)``, ``c = μ K P/A``. The
+  sign is regularised *elastically* (rate-independent, like the friction resistance):
+  ``q = clip((u − u_w)/s, −1, 1)`` with C¹-rounded corners, ``u_w`` the wall anchor of each
+  node (an internal variable, ``u_w ← u − s q`` after the step) and ``s`` a small slip
+  distance; full Coulomb friction ``|q| = 1`` once a point has slid by ``s``, static friction
+  ``|q| < 1`` at rest, exact as ``s → 0``. Unlike a velocity regularisation its stiffness does
+  not grow as ``Δt → 0``;
 - kinematics on each element: ``u_{i+1} − u_i = h ((λ_i + λ_{i+1})/2 − 1)``;
 - ``u_N = 0`` (bottom) and ``u_0 = d`` (displacement control) or ``p_0 = P`` (pressure).
 
@@ -23,22 +28,22 @@ from scipy.linalg import solve_banded
 
 from ..stepping.model import Control
 from .grid import Grid
-from .local import LocalLaw
+from .local import LocalLaw, rounded_clip
 from .newton import NewtonResult, newton
 
-__all__ = ["solve_janssen_step", "smooth_sign"]
+__all__ = ["solve_janssen_step", "wall_sign"]
 
 Array = NDArray[np.float64]
 LOWER, UPPER = 4, 3
 
 
-def smooth_sign(w: Array, v_eps: float) -> tuple[Array, Array]:
-    """``S_v(w) = w/√(w² + v_ε²)`` and its derivative."""
-    r = np.sqrt(w * w + v_eps * v_eps)
-    return w / r, v_eps * v_eps / r**3
+def wall_sign(u: Array, u_w: Array, slip: float) -> tuple[Array, Array]:
+    """``q = clip((u − u_w)/s, −1, 1)`` (C¹-rounded) and ``dq/du``."""
+    _, g, dg = rounded_clip(0.5 * ((u - u_w) / slip + 1.0))
+    return 2.0 * g - 1.0, dg / slip
 
 
-def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps: float,
+def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: float,
                        state_n: dict[str, Array], guess: dict[str, Array], dt: float,
                        control: Control, p_scale: float, tol: float, max_iter: int,
                        domain: tuple[float, float]) -> NewtonResult:
@@ -47,7 +52,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps:
     N = grid.elements
     h = grid.h
     m = grid.weights
-    lam_n, u_n = state_n["lam"], state_n["u"]
+    lam_n, u_w = state_n["lam"], state_n["u_w"]
     lam_s = state_n.get("lam_s")
     kdiag = kappa * grid.stiffness_diagonal
     displacement = control.kind == "displacement"
@@ -74,7 +79,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps:
     def evaluate(z: Array) -> tuple[Array, tuple]:
         lam, p, u = unpack(z)
         s, ds = law.stress(lam, lam_n, lam_s, dt)
-        sg, dsg = smooth_sign((u - u_n) / dt, v_eps)
+        sg, dsg = wall_sign(u, u_w, slip)
         g = lam * p * sg
         F = np.empty(size)
         F[0] = (u[0] - control.value) if displacement else (p[0] - control.value)
@@ -107,8 +112,8 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, v_eps:
         put(rE2, iP[b], 1.0 + ch2 * lam[b] * sg[b])
         put(rE2, iL[a], ch2 * p[a] * sg[a])
         put(rE2, iL[b], ch2 * p[b] * sg[b])
-        put(rE2, iU[a], ch2 * lam[a] * p[a] * dsg[a] / dt)
-        put(rE2, iU[b], ch2 * lam[b] * p[b] * dsg[b] / dt)
+        put(rE2, iU[a], ch2 * lam[a] * p[a] * dsg[a])
+        put(rE2, iU[b], ch2 * lam[b] * p[b] * dsg[b])
         # kinematic rows
         put(rE3, iU[b], 1.0)
         put(rE3, iU[a], -1.0)

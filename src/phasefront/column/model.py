@@ -87,9 +87,8 @@ class ColumnModel:
             ell = het.correlation_length or sc.geometry.height / 50.0
             shift = het.amplitude * random_field(self.grid.X, ell, het.seed)
         self.shift = shift
-        v = sc.ram.velocity or sc.ram.DEFAULT_VELOCITY
         self.law = LocalLaw(stored, shift, self.eta, self.p_f, sc.numerics.resistance_stretch)
-        self.v_eps = sc.numerics.friction_velocity * v
+        self.slip = sc.numerics.friction_slip * sc.geometry.height
         self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
         self.lam_mid = 0.5 * (self.mx.lam_L + self.mx.lam_H)
         self.delta = interface_width(full, self.mx, self.kappa) if self.kappa > 0 else 0.0
@@ -133,6 +132,8 @@ class ColumnModel:
             "resistance_dissipation": 0.0,
         }
         state["stored_energy0"] = self.stored_energy(lam)
+        if self.c > 0.0:
+            state["u_w"] = u.copy()  # wall friction not mobilised at t = 0
         if self.p_f > 0.0:
             # Maxwell start: the resistance is fully mobilised (as just after compaction);
             # relaxed start: nothing mobilised.
@@ -162,11 +163,20 @@ class ColumnModel:
         a, b, c = (1 + w) ** 2 / (1 + 2 * w), w * w / (1 + 2 * w), dt * (1 + w) / (1 + 2 * w)
         return a * state["lam"] - b * state["lam_prev"], a * state["u"] - b * state["u_prev"], c
 
+    def newton_tolerance(self, dt_eff: float) -> float:
+        """``numerics.newton_tol``, raised to the round-off floor of the scaled residual.
+
+        Evaluating ``η (λ − λ*)/Δt`` and ``κ K λ`` loses ``ε (η/Δt + 4κ/h²)`` Pa to rounding; a
+        tolerance below that cannot be met however good the iterate (tiny ``Δt``).
+        """
+        floor = 64.0 * np.finfo(float).eps * (self.eta / dt_eff + 4.0 * self.kappa / self.grid.h**2)
+        return max(self.scene.numerics.newton_tol, floor / self.p_scale)
+
     def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
         g = self.grid
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
-        tol, max_it = self.scene.numerics.newton_tol, self.scene.numerics.max_newton
+        tol, max_it = self.newton_tolerance(dt_eff), self.scene.numerics.max_newton
         # Predictor: linear extrapolation of the last step (helps Newton along a moving front).
         guess_lam = lam_n
         if control.kind == "displacement":  # uniform compaction meeting the new ram position
@@ -195,12 +205,12 @@ class ColumnModel:
             d_guess = control.value if control.kind == "displacement" else state["d"]
             guess = {"lam": guess_lam, "p": state["p"],
                      "u": d_guess + g.cumulative(guess_lam - 1.0)}
-            hist = {"lam": lam_star, "u": u_star, "lam_s": state.get("lam_s")}
-            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, hist, guess,
+            hist = {"lam": lam_star, "u_w": state["u_w"], "lam_s": state.get("lam_s")}
+            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
                                      dt_eff, control, self.p_scale, tol, max_it, self.domain)
             if not res.converged and guess_lam is not lam_n:
                 guess = {"lam": lam_n, "p": state["p"], "u": state["u"]}
-                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.v_eps, hist, guess,
+                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
                                          dt_eff, control, self.p_scale, tol, max_it, self.domain)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
@@ -220,10 +230,10 @@ class ColumnModel:
         resist = g.integral(self.law.resistance(lam, lam_s) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
-            from .janssen import smooth_sign
+            from .janssen import wall_sign
 
-            sg, _ = smooth_sign((u - u_star) / dt_eff, self.v_eps)
-            wall = g.integral(self.c * lam * p * sg * (u - state["u"]))
+            q, _ = wall_sign(u, state["u_w"], self.slip)
+            wall = g.integral(self.c * lam * p * q * (u - state["u"]))
         new: State = {
             "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
             "lam_prev": lam_n, "u_prev": state["u"],
@@ -235,6 +245,10 @@ class ColumnModel:
         }
         if lam_s is not None:
             new["lam_s"] = self.law.slider_update(lam, lam_s)
+        if "u_w" in state:
+            from .janssen import wall_sign
+
+            new["u_w"] = u - self.slip * wall_sign(u, state["u_w"], self.slip)[0]
         if "lam_prev" in state:
             new["lam_prev2"] = state["lam_prev"]
         return new

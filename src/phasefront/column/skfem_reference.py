@@ -129,7 +129,7 @@ class SkfemColumnModel(ColumnModel):
         z0 = np.empty(n + 1)
         z0[:n] = lam_n - ((control.value - state["d"]) / g.length if displacement else 0.0)
         z0[n] = state["P"] if displacement else control.value
-        res = newton(z0, evaluate, direction, admissible, self.scene.numerics.newton_tol,
+        res = newton(z0, evaluate, direction, admissible, self.newton_tolerance(dt_eff),
                      self.scene.numerics.max_newton)
         if not res.converged:
             return StepOutcome(None, False, res.iterations, res.reason, res.residual)

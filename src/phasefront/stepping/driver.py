@@ -109,6 +109,11 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
         prof["step"] = prof.get("step", 0.0) + _time.perf_counter() - tic
         if not outcome.converged or outcome.state is None:
             ds.failures += 1
+            if ds.failures <= 200:  # keep the record bounded
+                ds.events.append({"kind": "step_cut", "time": t, "dt": dt,
+                                  "reason": outcome.reason or "newton",
+                                  "iterations": outcome.iterations,
+                                  "residual": float(outcome.residual)})
             ds.dt_next = 0.25 * dt
             if ds.dt_next < controls.dt_min:
                 reason = (f"step failed: {outcome.reason or 'newton'} at t = {t:.6g} s "
