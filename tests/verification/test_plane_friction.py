@@ -23,6 +23,13 @@ pytestmark = pytest.mark.verification
 RING = {"model": "ring_tangent", "E_t": 60e3, "lam_c": 0.62}
 
 
+def _tight(sc: Scene) -> Scene:
+    """Sharpen the friction regularisation (exact as it → 0) where the scene has the key."""
+    if hasattr(sc.numerics, "friction_slip"):
+        return sc.replace({"numerics.friction_slip": 1e-8})
+    return sc.replace({"numerics.friction_velocity": 1e-6})
+
+
 def _press(m: PlaneModel, d_end: float, steps: int = 8) -> dict:
     v = 1e-3
     res = march(m, lambda t: Control("displacement", v * t, v), d_end / v, d_end / v / steps,
@@ -38,7 +45,7 @@ def test_plate_friction_is_janssen() -> None:
                      "elements": 40, "lateral_elements": 2},
         "material": {"energy": RING, "viscosity": 1.0, "capillarity": 0.0, "shear_modulus": 0.0},
         "walls": {"plate_friction": mu, "lateral_ratio": K}, "ram": {"velocity": 1e-3}})
-    m = PlaneModel(sc)
+    m = PlaneModel(_tight(sc))
     st = _press(m, 0.004)
     c = 2 * mu * K / t
     row = m.diagnostics(st)
@@ -69,7 +76,7 @@ def test_die_wall_friction_follows_janssen_and_densest_at_top_outer_corner() -> 
     sf = _press(free, 0.002, steps=4)
     fr = free.frame(sf).point_data
     K_eff = float(np.median(fr["stress_radial"] / fr["stress_axial"]))
-    fric = PlaneModel(Scene.from_dict({**base, "walls": {"friction": mu}}))
+    fric = PlaneModel(_tight(Scene.from_dict({**base, "walls": {"friction": mu}})))
     st = _press(fric, 0.002, steps=8)
     row = fric.diagnostics(st)
     ratio = row["bottom_pressure"] / row["ram_pressure"]

@@ -2,10 +2,12 @@
 
 The tangent is non-symmetric with friction and indefinite at a front, so a direct LU is used.
 :class:`SparseLU` wraps SuperLU (``scipy.sparse.linalg.splu``) with a chosen column ordering;
-when scikit-umfpack is installed, :class:`Umfpack` factorises with UMFPACK and reuses the
-symbolic analysis across solves (the sparsity pattern of the model never changes).
-:func:`make_solver` picks by name (``"auto"``: UMFPACK when available, else SuperLU with
-``MMD_AT_PLUS_A``; measured in ``benchmarks/bench_plane.py``).
+:class:`ReusedLU` keeps the factors and uses them as a GMRES preconditioner for later
+systems, refactorising only when GMRES fails (the default); when scikit-umfpack is installed,
+:class:`Umfpack` factorises with UMFPACK reusing the symbolic analysis. Measured here
+(``benchmarks/bench_plane.py``, 2 cores): SuperLU with ``MMD_AT_PLUS_A`` took 11–17 s at 50×50
+on this (θ-coupled, indefinite) matrix against 0.14 s with ``COLAMD``; at 100×100 COLAMD
+factorises in 1.6 s, at 200×200 in 11 s.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-__all__ = ["LinearSolver", "SparseLU", "Umfpack", "make_solver"]
+__all__ = ["LinearSolver", "SparseLU", "ReusedLU", "Umfpack", "make_solver"]
 
 FloatArray = NDArray[np.float64]
 
@@ -35,14 +37,51 @@ class LinearSolver(Protocol):
 class SparseLU:
     """SuperLU with a column ordering (``"MMD_AT_PLUS_A"``, ``"COLAMD"``, …)."""
 
-    def __init__(self, permc_spec: str = "MMD_AT_PLUS_A") -> None:
+    def __init__(self, permc_spec: str = "COLAMD", symmetric_mode: bool = False) -> None:
         self.permc_spec = permc_spec
-        self.name = f"splu/{permc_spec}"
+        self.symmetric_mode = symmetric_mode
+        self.name = f"splu/{permc_spec}" + ("/symmetric" if symmetric_mode else "")
 
     def solve(self, K: sp.csr_matrix, b: FloatArray) -> FloatArray:
         lu = spla.splu(K.tocsc(), permc_spec=self.permc_spec,
-                       options={"SymmetricMode": self.permc_spec.endswith("A_PLUS_A")})
+                       options={"SymmetricMode": self.symmetric_mode})
         return np.asarray(lu.solve(b))
+
+
+class ReusedLU:
+    """LU factors reused across Newton iterations and steps as a GMRES preconditioner.
+
+    ``solve`` first tries right-preconditioned GMRES with the last factorisation (relative
+    residual ``rtol``, at most ``maxiter`` iterations); when that fails it refactorises
+    (SuperLU, ``permc_spec``) and solves directly. The tangent changes slowly between Newton
+    iterations and steps, so most solves cost a few triangular solves instead of a factorisation.
+    """
+
+    def __init__(self, permc_spec: str = "COLAMD", rtol: float = 1e-10, maxiter: int = 25) -> None:
+        self.permc_spec = permc_spec
+        self.rtol = rtol
+        self.maxiter = maxiter
+        self.name = f"reused-lu/{permc_spec}"
+        self._lu: spla.SuperLU | None = None
+        self.factorisations = 0
+        self.reuses = 0
+
+    def _factor(self, K: sp.csr_matrix) -> None:
+        self._lu = spla.splu(K.tocsc(), permc_spec=self.permc_spec)
+        self.factorisations += 1
+
+    def solve(self, K: sp.csr_matrix, b: FloatArray) -> FloatArray:
+        if self._lu is not None and self._lu.shape == K.shape:
+            lu = self._lu
+            M = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=np.float64)
+            x, info = spla.gmres(K, b, M=M, rtol=self.rtol, atol=0.0, restart=self.maxiter,
+                                 maxiter=1)
+            if info == 0 and np.all(np.isfinite(x)):
+                self.reuses += 1
+                return np.asarray(x)
+        self._factor(K)
+        assert self._lu is not None
+        return np.asarray(self._lu.solve(b))
 
 
 class Umfpack:
@@ -73,14 +112,17 @@ class Umfpack:
 
 
 def make_solver(name: str = "auto") -> LinearSolver:
-    """``"auto"``, ``"umfpack"``, or ``"splu"``/``"splu:<ordering>"``."""
+    """``"auto"`` (UMFPACK if installed, else :class:`ReusedLU`), ``"umfpack"``, ``"reused"``,
+    or ``"splu"``/``"splu:<ordering>"``."""
     if name in ("auto", "umfpack"):
         try:
             return Umfpack()
         except ImportError:
             if name == "umfpack":
                 raise
-    if name == "auto" or name == "splu":
+    if name == "auto" or name == "reused":
+        return ReusedLU()
+    if name == "splu":
         return SparseLU()
     if name.startswith("splu:"):
         return SparseLU(name.split(":", 1)[1])

@@ -306,7 +306,12 @@ class PlaneModel:
         u_n, th_n, J_n = state["u"], state["theta"], state["J"]
         J_s = state.get("J_s")
         speed = abs(control.rate) if control.rate else self.v_ref
-        eps_v = float(self.scene.numerics.friction_velocity) * max(speed, 1e-300)
+        num = self.scene.numerics
+        if hasattr(num, "friction_slip"):
+            # rate-independent: sgn_ε(u̇) with ε = s/Δt is sgn(Δu/s), s = numerics.friction_slip
+            eps_v = float(num.friction_slip) / dt
+        else:
+            eps_v = float(num.friction_velocity) * max(speed, 1e-300)
         p_ram = float(control.value) if kind == "pressure" else None
         # predictor: previous velocity, then an affine correction to meet the ram displacement
         u = u_n + dt * state["u_rate"]

@@ -1,0 +1,88 @@
+"""Benchmark of the 2D cell model: assembly and linear-solver cost vs mesh size, and a full run.
+
+Usage: ``python benchmarks/bench_plane.py [--sizes 50 100 200] [--run 100] [--orderings]``.
+Prints, per size ``n × n``: dofs, assembly time (residual + tangent), solve time per ordering,
+peak RSS; with ``--run N`` a whole default-scene stroke at ``N × N`` with the minimal adaptive
+loop (:mod:`phasefront.plane.march`), its wall time, steps, Newton iterations and profile.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import time
+
+import numpy as np
+import scipy.sparse as sp
+
+from phasefront.plane import PlaneModel
+from phasefront.plane.linear_solver import SparseLU
+from phasefront.plane.march import march
+from phasefront.scenes import Scene
+from phasefront.stepping.model import Control
+
+
+def default_cell(n: int, **material: object) -> Scene:
+    return Scene.from_dict({"geometry": {"kind": "cell", "height": 0.2, "width": 0.2,
+                                         "thickness": 0.002, "elements": n},
+                            "material": dict(material), "ram": {"velocity": 1e-3}})
+
+
+def rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def kernel_costs(n: int, orderings: list[str]) -> None:
+    m = PlaneModel(default_cell(n), linear_solver="splu")
+    st = m.initial_state()
+    u = st["u"].copy()
+    u[:, 1] = -0.01 * m.mesh.points[:, 1]
+    t0 = time.perf_counter()
+    r, data, _ = m._assemble(u, st["theta"], st["J"], st["u"], 0.01, True, 1e-6, None, st.get("J_s"))
+    ta = time.perf_counter() - t0
+    fixed, free, emask = m._constraints("displacement")
+    data = data.copy()
+    data[emask] = 0.0
+    data[m._diag[fixed]] = 1.0
+    K = sp.csr_matrix((data, m._indices, m._indptr), shape=(m.ndof, m.ndof))
+    rhs = -r
+    rhs[fixed] = 0
+    out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.nnz:9d} assembly={ta:6.3f}s"]
+    for o in orderings:
+        t0 = time.perf_counter()
+        SparseLU(o).solve(K, rhs)
+        out.append(f"{o}={time.perf_counter() - t0:6.3f}s")
+    out.append(f"rss={rss_mb():.0f}MB")
+    print(" ".join(out), flush=True)
+
+
+def full_run(n: int, rtol: float) -> None:
+    m = PlaneModel(default_cell(n))
+    st = m.initial_state()
+    stroke = 0.2 * (1 - (m.maxwell.lam_H or 0.8)) * 0.9
+    v = 1e-3
+    t0 = time.perf_counter()
+    res = march(m, lambda t: Control("displacement", v * t, v), stroke / v, 0.05, stroke / v / 50,
+                rtol=rtol, state=st, every=10)
+    wall = time.perf_counter() - t0
+    its = sum(r.get("iterations", 0) for r in res.rows)
+    last = res.rows[-1]
+    print(f"run n={n}: wall={wall:.1f}s steps={res.steps} rejected={res.rejected} "
+          f"failures={res.failures} reason={res.reason} assembly={m.profile.assembly:.1f}s "
+          f"({m.profile.assemblies}) solve={m.profile.solve:.1f}s ({m.profile.solves}) "
+          f"p_ram={last['ram_pressure']:.0f} front={last['front_position']:.4f} "
+          f"alpha={last['alpha']:.3f} rss={rss_mb():.0f}MB  (iterations logged every 10th: {its})")
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sizes", type=int, nargs="*", default=[50, 100, 200])
+    ap.add_argument("--orderings", nargs="*", default=["MMD_AT_PLUS_A", "COLAMD"])
+    ap.add_argument("--run", type=int, default=0)
+    ap.add_argument("--rtol", type=float, default=2e-3)
+    a = ap.parse_args()
+    np.seterr(all="raise")
+    for n in a.sizes:
+        kernel_costs(n, a.orderings)
+    if a.run:
+        full_run(a.run, a.rtol)

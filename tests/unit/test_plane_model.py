@@ -1,0 +1,107 @@
+"""Unit tests of phasefront.plane: mesh, tangent consistency, BCs, frames, gmsh groups."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from phasefront.plane import PlaneModel, structured_mesh
+from phasefront.plane.march import march
+from phasefront.scenes import Scene
+from phasefront.stepping.model import Control
+
+
+def _scene(kind: str, **walls: object) -> Scene:
+    geom: dict[str, object] = {"kind": kind, "height": 0.02, "elements": 4, "lateral_elements": 3}
+    if kind == "cell":
+        geom.update(width=0.015, thickness=0.002)
+    else:
+        geom.update(diameter=0.03)
+    return Scene.from_dict({"geometry": geom, "walls": dict(walls),
+                            "material": {"energy": {"model": "ring_buckling"},
+                                         "shear_modulus": 2e4}})
+
+
+def test_import_does_not_load_meshio() -> None:
+    code = "import phasefront.plane, sys; print('meshio' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_structured_mesh_sets() -> None:
+    m = structured_mesh(1.0, 2.0, 3, 4)
+    assert m.points.shape == (20, 2) and m.cells.shape == (12, 4)
+    assert np.allclose(m.points[m.ram, 1], 2.0) and np.allclose(m.points[m.bottom, 1], 0.0)
+    assert len(m.walls) == 10 and m.grid is not None and m.grid.shape == (4, 5)
+
+
+@pytest.mark.parametrize("kind,walls", [("cell", {}), ("die", {}),
+                                        ("cell", {"friction": 0.3, "plate_friction": 0.2}),
+                                        ("die", {"friction": 0.3})])
+def test_tangent_matches_finite_differences(kind: str, walls: dict, rng: np.random.Generator) -> None:
+    m = PlaneModel(_scene(kind, **walls), linear_solver="splu")
+    st = m.initial_state()
+    u = rng.standard_normal((m.n, 2)) * 1e-4
+    th = 1 + rng.standard_normal(m.n) * 1e-2
+    un, Jn, dt, eps = 0.9 * u, st["J"] * 0.99, 0.1, 1e-1
+    r, data, _ = m._assemble(u, th, Jn, un, dt, True, eps, None)
+    K = sp.csr_matrix((data, m._indices, m._indptr), shape=(m.ndof, m.ndof)).toarray()
+    x = np.concatenate([u[:, 0], u[:, 1], th])
+
+    def R(x: np.ndarray) -> np.ndarray:
+        uu = np.column_stack([x[: m.n], x[m.n: 2 * m.n]])
+        out = m._assemble(uu, x[2 * m.n:], Jn, un, dt, False, eps, None)
+        assert out is not None
+        return out[0]
+
+    Kfd = np.zeros_like(K)
+    for j in range(m.ndof):
+        h = 1e-7 if j < 2 * m.n else 1e-6
+        e = np.zeros(m.ndof)
+        e[j] = h
+        Kfd[:, j] = (R(x + e) - R(x - e)) / (2 * h)
+    assert np.abs(K - Kfd).max() < 1e-7 * np.abs(K).max()
+
+
+def test_pressure_control_stick_and_frame() -> None:
+    sc = _scene("cell").replace({"walls.ram": "stick", "walls.bottom": "stick",
+                                 "material.energy": {"model": "ring_tangent"}})
+    m = PlaneModel(sc)
+    res = march(m, lambda t: Control("pressure", 1e3 * min(t, 1.0), 1e3), 1.0, 0.25, 0.25, rtol=1e9)
+    assert res.failures == 0 and res.state is not None
+    row = m.diagnostics(res.state)
+    assert row["ram_pressure"] == pytest.approx(1e3)
+    assert row["ram_displacement"] > 0
+    assert row["bottom_pressure"] == pytest.approx(1e3, rel=1e-6)
+    fr = m.frame(res.state)
+    assert fr.point_data["displacement"].shape == (m.n, 2)
+    for key in ("stretch", "density", "pressure", "phase"):
+        assert fr.point_data[key].shape == (m.n,)
+    assert np.allclose(res.state["u"][m.mesh.ram, 0], 0.0)
+
+
+def test_gmsh_missing_groups_named(tmp_path: pytest.TempPathFactory) -> None:
+    meshio = pytest.importorskip("meshio")
+    from phasefront.plane import read_gmsh
+
+    pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
+    mesh = meshio.Mesh(pts, [("quad", np.array([[0, 1, 2, 3]])), ("line", np.array([[0, 1]]))],
+                       cell_data={"gmsh:physical": [np.array([1]), np.array([2])],
+                                  "gmsh:geometrical": [np.array([1]), np.array([2])]},
+                       field_data={"bottom": np.array([2, 1]), "domain": np.array([1, 2])})
+    path = tmp_path / "m.msh"  # type: ignore[operator]
+    meshio.write(str(path), mesh, file_format="gmsh22", binary=False)
+    with pytest.raises(ValueError, match="ram, walls"):
+        read_gmsh(path)
+
+
+def test_heterogeneity_changes_the_response() -> None:
+    sc = _scene("cell").replace({"heterogeneity.amplitude": 200.0})
+    m = PlaneModel(sc)
+    assert np.std(m.xi_shift) > 0
+    res = march(m, lambda t: Control("displacement", 1e-4 * t, 1e-4), 1.0, 0.5, 0.5, rtol=1e9)
+    assert res.failures == 0
