@@ -77,7 +77,20 @@ def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Arra
         lam = z[:n]
         return bool(np.all(lam > lo) and np.all(lam < hi) and np.all(np.isfinite(z)))
 
+    def merit(z: Array) -> float:
+        """Incremental potential Π (J/m²); the ram term ``P Σ m λ`` under pressure control, the
+        constraint (kept exactly by every step after the first projection) otherwise."""
+        lam = z[:n]
+        pi = float(np.dot(m, law.potential(lam, lam_n, lam_s, dt))) + kappa * grid.gradient_energy(lam)
+        return pi if displacement else pi + control.value * float(np.dot(m, lam))
+
+    def slope(z: Array, data: tuple[Array, Array, float], dz: Array) -> float:
+        R = data[0]
+        return float(np.dot(R, dz[:n]) - (z[n] * np.dot(m, dz[:n]) if displacement else 0.0))
+
     z0 = np.empty(n + 1)
     z0[:n] = guess
     z0[n] = P_guess if displacement else control.value
-    return newton(z0, evaluate, direction, admissible, tol, max_iter)
+    if displacement:  # project onto the constraint so every Newton step keeps it
+        z0[:n] += (np.dot(m, 1.0 - z0[:n]) - control.value) / np.sum(m)
+    return newton(z0, evaluate, direction, admissible, tol, max_iter, merit, slope)

@@ -163,6 +163,31 @@ class ColumnModel:
         a, b, c = (1 + w) ** 2 / (1 + 2 * w), w * w / (1 + 2 * w), dt * (1 + w) / (1 + 2 * w)
         return a * state["lam"] - b * state["lam_prev"], a * state["u"] - b * state["u_prev"], c
 
+    def max_step(self, state: State) -> float:
+        """Largest step keeping the incremental problem convex near the current state (s).
+
+        Only where some node is in a spinodal range (``φ'' < 0``): the incremental Hessian
+        ``diag(m (φ'' + η/Δt*)) + κ K`` is positive definite iff ``η/Δt* > −μ``, ``μ`` the
+        smallest eigenvalue of ``M^{-1/2}(diag(m φ'') + κK)M^{-1/2}`` (one LAPACK tridiagonal
+        eigenvalue, O(N)). This is physics.md §7's bound ``η/Δt > max(−φ'')`` sharpened by the
+        capillary term; it binds only while something transforms. ``inf`` when nothing does.
+        """
+        lam = state["lam"]
+        d2 = self.stored.d2phi(lam)
+        if float(np.min(d2)) >= 0.0:
+            return np.inf
+        from scipy.linalg import eigvalsh_tridiagonal
+
+        m = self.grid.weights
+        diag = (m * d2 + self.kappa * self.grid.stiffness_diagonal) / m
+        off = (-self.kappa / self.grid.h) / np.sqrt(m[:-1] * m[1:])
+        mu = float(eigvalsh_tridiagonal(diag, off, select="i", select_range=(0, 0))[0])
+        if mu >= 0.0:
+            return np.inf
+        dt_eff = 0.8 * self.eta / (-mu)
+        # Δt* = Δt (1+ω)/(1+2ω) ≥ Δt/2 for BDF2 with ω ≤ 2: allow Δt up to 1.5 Δt*.
+        return dt_eff * (1.5 if self.order == 2 else 1.0)
+
     def newton_tolerance(self, dt_eff: float) -> float:
         """``numerics.newton_tol``, raised to the round-off floor of the scaled residual.
 

@@ -2,9 +2,13 @@
 
 The caller supplies ``evaluate(z) -> (r, data)`` (the residual scaled so that each entry is
 dimensionless and ``max |r| ≤ tol`` means converged) and ``direction(z, data) -> dz`` (the
-Newton step solving ``J dz = −r``). A trial point that is inadmissible (outside the energy's
-domain, non-finite) or does not decrease ``|r|²`` by the Armijo factor is halved, down to
-``1/2¹⁴``; failure is *reported* with a reason, never raised.
+Newton step solving ``J dz = −r``). When the equations are the stationarity conditions of a
+potential (the incremental potential Π of a frictionless step), ``merit(z)`` and
+``slope(z, data, dz)`` (its directional derivative) make the line search an Armijo search on
+Π, which converges for a convex Π even where ``|r|`` is far from quadratic (sharp curvature
+of φ); otherwise, or when the direction does not descend, the search is on ``|r|²`` with a
+watchdog. A trial point that is inadmissible (outside the energy's domain, non-finite) or
+fails the Armijo test is halved, down to ``1/2¹⁴``; failure is *reported*, never raised.
 """
 
 from __future__ import annotations
@@ -35,7 +39,8 @@ class NewtonResult:
 
 def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
            direction: Callable[[Array, Any], Array], admissible: Callable[[Array], bool],
-           tol: float, max_iter: int) -> NewtonResult:
+           tol: float, max_iter: int, merit: Callable[[Array], float] | None = None,
+           slope: Callable[[Array, Any, Array], float] | None = None) -> NewtonResult:
     """Solve ``r(z) = 0`` from ``z0`` (see module docstring)."""
     z = z0
     if not admissible(z):
@@ -50,6 +55,12 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
         dz = direction(z, data)
         if not np.all(np.isfinite(dz)):
             return NewtonResult(z, False, it, float(np.max(np.abs(r))), "singular")
+        if merit is not None and slope is not None:
+            found = _potential_search(z, dz, data, merit, slope, evaluate, admissible)
+            if found is not None:
+                z, r, data = found
+                f = float(np.dot(r, r))
+                continue
         alpha = 1.0
         while True:
             trial = z + alpha * dz
@@ -76,3 +87,26 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
         z, r, data, f = trial, r_try, data_try, f_try
     res = float(np.max(np.abs(r)))
     return NewtonResult(z, res <= tol, max_iter, res, "" if res <= tol else "newton", data)
+
+
+def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], float],
+                      slope: Callable[[Array, Any, Array], float],
+                      evaluate: Callable[[Array], tuple[Array, Any]],
+                      admissible: Callable[[Array], bool]) -> tuple[Array, Array, Any] | None:
+    """Armijo backtracking on the potential; ``None`` if ``dz`` does not descend or no step
+    within ``1/2¹⁴`` is accepted."""
+    s0 = slope(z, data, dz)
+    if not (s0 < 0.0):
+        return None
+    f0 = merit(z)
+    alpha = 1.0
+    while alpha >= 2.0**-14:
+        trial = z + alpha * dz
+        if admissible(trial):
+            f = merit(trial)
+            if np.isfinite(f) and f <= f0 + 1e-4 * alpha * s0:
+                r, data_t = evaluate(trial)
+                if np.all(np.isfinite(r)):
+                    return trial, r, data_t
+        alpha *= 0.5
+    return None

@@ -85,6 +85,7 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
     outs = np.asarray(output_times, float)
     row = _row(model, ds, 0.0, 0)
     reason = ""
+    just_rejected = False
     while True:
         t = float(ds.state["t"])
         if t >= end_time * (1.0 - 1e-12):
@@ -100,7 +101,8 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
         t_stop = float(nxt[0]) if nxt.size else end_time
         if ds.output_index < outs.size:
             t_stop = min(t_stop, float(outs[ds.output_index]))
-        dt = min(ds.dt_next, controls.dt_max)
+        limit = model.max_step(ds.state) if hasattr(model, "max_step") else math.inf
+        dt = max(min(ds.dt_next, controls.dt_max, limit), controls.dt_min)
         if t + dt >= t_stop - 1e-9 * dt or t + 1.5 * dt > t_stop:
             dt = t_stop - t if t + dt >= t_stop - 1e-9 * dt else 0.5 * (t_stop - t)
         t_new = t_stop if dt == t_stop - t else t + dt
@@ -115,6 +117,7 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
                                   "iterations": outcome.iterations,
                                   "residual": float(outcome.residual)})
             ds.dt_next = 0.25 * dt
+            just_rejected = True
             if ds.dt_next < controls.dt_min:
                 reason = (f"step failed: {outcome.reason or 'newton'} at t = {t:.6g} s "
                           f"(Δt = {dt:.3g} s, residual {outcome.residual:.3g})")
@@ -125,6 +128,7 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
             err = math.inf
         if err > controls.rtol and dt > controls.dt_min:
             ds.rejected += 1
+            just_rejected = True
             ds.dt_next = dt * max(0.2, 0.9 * (controls.rtol / err) ** (1.0 / (1.0 + getattr(
                 model, "order", 1))))
             continue
@@ -133,9 +137,10 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
         ds.newton_iterations += outcome.iterations
         expo = 1.0 / (1.0 + getattr(model, "order", 1))
         grow = 2.0 if err == 0.0 else min(2.0, max(0.2, 0.9 * (controls.rtol / err) ** expo))
-        if outcome.iterations > 10:
+        if outcome.iterations > 10 or just_rejected:  # no growth right after trouble
             grow = min(grow, 1.0)
-        proposed = min(ds.dt_next, controls.dt_max)
+        just_rejected = False
+        proposed = min(ds.dt_next, controls.dt_max, limit)
         if dt >= 0.999 * proposed:
             ds.dt_next = dt * grow
         elif grow < 1.0:  # a step clipped to an output time or breakpoint: never grow from it

@@ -80,6 +80,10 @@ class Model(Protocol):
         """Solve one backward-Euler step from ``state`` to time ``t = state["t"] + dt``."""
         ...
 
+    def max_step(self, state: State) -> float:
+        """Largest step the model can take safely from ``state`` (s); ``inf`` for no limit."""
+        ...
+
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
         """Local time-error estimate of the accepted ``new`` state, in units of stretch λ."""
         ...
