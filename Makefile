@@ -35,9 +35,11 @@ test: $(TESTSTAMP)
 test-all: $(TESTSTAMP)
 	$(PY) -m pytest --runslow
 
+# Benchmarks pin BLAS/OpenMP to one thread: the machines have 2 cores and solve_ivp's dense LAPACK
+# otherwise oversubscribes them (measured 18.6 s vs 0.62 s for the same run).
 bench: $(TESTSTAMP)
 	$(PIP) install --quiet -e ".[all,bench]"
-	$(PY) benchmarks/run_all.py
+	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) benchmarks/run_all.py
 
 clean:
 	rm -rf out .pytest_cache build src/*.egg-info
