@@ -76,10 +76,12 @@ class Result:
         h = self.history
         mx = self.maxwell
         ram = float(h["ram_pressure"][-1])
+        nan = float("nan")
+        lam_L, lam_H, p_t = (mx.lam_L, mx.lam_H, mx.p_t) if mx is not None else (nan, nan, nan)
         out: dict[str, Any] = {
-            "lam_L": mx.lam_L, "lam_H": mx.lam_H, "p_t": mx.p_t,
-            "rho_L": self.scene.material.density / mx.lam_L,
-            "rho_H": self.scene.material.density / mx.lam_H,
+            "lam_L": lam_L, "lam_H": lam_H, "p_t": p_t,
+            "rho_L": self.scene.material.density / lam_L,
+            "rho_H": self.scene.material.density / lam_H,
             "plateau_pressure": self.plateau_pressure(),
             "final_alpha": float(h["alpha"][-1]),
             "final_time": float(h["time"][-1]),

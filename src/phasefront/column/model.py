@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from ..common_tangent import MaxwellResult, maxwell
 from ..energy import Energy
-from ..errors import SceneError
+from ..errors import NoTransformation, SceneError
 from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
@@ -72,7 +72,13 @@ class ColumnModel:
             raise SceneError("geometry.kind", f"ColumnModel needs 'column', got {sc.geometry.kind!r}")
         full: Energy = sc.material.energy
         self.energy_full = full
-        self.mx = maxwell(full)
+        try:
+            self.mx: MaxwellResult | None = maxwell(full)
+        except NoTransformation:
+            if sc.initial.state == "maxwell":
+                raise SceneError("initial.state", "'maxwell' needs an energy with a transformation; "
+                                 "this one is convex (use 'relaxed')") from None
+            self.mx = None  # convex φ: a plain (Janssen) column, no phases to track
         stored, p_f = full.split_dissipation() if sc.material.friction_dissipation else (full, 0.0)
         self.p_f = float(np.asarray(p_f))
         self.stored = stored
@@ -89,11 +95,18 @@ class ColumnModel:
         self.shift = shift
         self.law = LocalLaw(stored, shift, self.eta, self.p_f, sc.numerics.resistance_stretch)
         self.slip = sc.numerics.friction_slip * sc.geometry.height
-        self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
-        self.lam_mid = 0.5 * (self.mx.lam_L + self.mx.lam_H)
-        self.delta = interface_width(full, self.mx, self.kappa) if self.kappa > 0 else 0.0
+        if self.mx is not None:
+            self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
+            self.lam_mid = 0.5 * (self.mx.lam_L + self.mx.lam_H)
+            self.delta = interface_width(full, self.mx, self.kappa) if self.kappa > 0 else 0.0
+        else:  # pressure scale of a 1 % compaction; no H phase (λ_mid below every stretch)
+            self.p_scale = max(0.01 * abs(float(full.d2phi(1.0))), float(abs(full.dphi(1.0))), 1.0)
+            self.lam_mid = -np.inf
+            self.delta = np.inf
         self.warnings: list[str] = []
-        if self.kappa == 0.0:
+        if self.mx is None:
+            pass
+        elif self.kappa == 0.0:
             self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
                        "pressure, not at the transformation pressure p_t (physics.md §4)")
         elif self.grid.h > 0.25 * self.delta:
@@ -108,8 +121,11 @@ class ColumnModel:
 
     # -- contract ---------------------------------------------------------------------------
     def default_stroke(self) -> float:
-        """Ram travel that transforms the whole column plus a margin (m)."""
+        """Ram travel that transforms the whole column plus a margin (m); 10 % of the height
+        for a convex energy."""
         L = self.grid.length
+        if self.mx is None:
+            return 0.1 * L
         return L * (1.0 - self.mx.lam_H) + 0.05 * L * (self.mx.lam_L - self.mx.lam_H)
 
     def initial_state(self) -> State:
@@ -308,7 +324,7 @@ class ColumnModel:
 
         g = self.grid
         lam = state["lam"]
-        X_f, domains = front_crossings(g.X, lam, self.lam_mid)
+        X_f, domains = front_crossings(g.X, lam, self.lam_mid) if self.mx is not None else (0.0, 0)
         x_f = float(np.interp(X_f, g.X, g.cumulative(lam))) if X_f > 0 else 0.0
         stored = self.stored_energy(lam)
         dissipated = (state["viscous_dissipation"] + state["wall_dissipation"]
@@ -320,7 +336,7 @@ class ColumnModel:
             "bottom_pressure": float(state["p"][-1]),
             "front_position": x_f,
             "front_reference": X_f,
-            "alpha": h_fraction(g.X, lam, self.lam_mid) / g.length,
+            "alpha": h_fraction(g.X, lam, self.lam_mid) / g.length if self.mx is not None else 0.0,
             "h_domains": float(domains),
             "stored_energy": stored,
             "ram_work": state["ram_work"],

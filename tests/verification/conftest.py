@@ -1,0 +1,1 @@
+"""Shared builders for the verification scenes."""
