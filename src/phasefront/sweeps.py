@@ -328,8 +328,9 @@ def sweep(base_scene: Scene | Mapping[str, Any], grid: Mapping[str, Sequence[Any
     finally:
         if bar is not None:
             bar.close()
+    plain_grid = {k: [_plain(v, k) for v in values] for k, values in grid.items()}
     results = SweepResults((result_from_record(rec, scene)  # type: ignore[arg-type]
-                            for rec, (_, scene) in zip(records, points)), grid)
+                            for rec, (_, scene) in zip(records, points)), plain_grid)
     if outdir is not None:
         write_sweep_csv(outdir / SUMMARY_CSV, sweep_table(results))
     return results

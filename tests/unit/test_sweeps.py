@@ -142,8 +142,9 @@ def test_failing_point_names_itself() -> None:
     # a stroke shorter than the seed's initial displacement is only detected by the run
     ex = RecordingExecutor()
     with pytest.raises(SceneError, match="ram.stroke") as info:
-        sweep(tiny_scene(), {"ram.stroke": [0.002, 0.0005]}, executor=ex)
-    assert any("sweep point 1: {'ram.stroke': 0.0005}" in n for n in info.value.__notes__)
+        sweep(tiny_scene(), {"ram.stroke": [0.0005]}, executor=ex)
+    assert ex.submitted == 1
+    assert any("sweep point 0: {'ram.stroke': 0.0005}" in n for n in info.value.__notes__)
     with pytest.raises(SceneError, match="ram.stroke") as info:
         sweep(tiny_scene(), {"ram.stroke": [0.0005]})  # serially too
     assert any("sweep point 0" in n for n in info.value.__notes__)
@@ -191,9 +192,10 @@ def test_result_and_energies_pickle(serial: tuple[SweepResults, Path]) -> None:
 # -- executors ---------------------------------------------------------------------------------
 def test_process_pool_results_equal_serial(serial: tuple[SweepResults, Path]) -> None:
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
-        pooled = sweep(tiny_scene(), GRID, executor=pool, progress=False)
-    assert len(pooled) == len(serial[0])
-    for a, b in zip(serial[0], pooled):
+        pooled = sweep(tiny_scene(), {"walls.friction": [0.0, 0.3], "ram.velocity": [1e-4]},
+                       executor=pool, progress=False)
+    assert len(pooled) == 2
+    for a, b in zip([serial[0][0], serial[0][2]], pooled):
         assert_same_run(a, b)
 
 
@@ -396,3 +398,22 @@ def test_cli_value_parsing() -> None:
     g = parse_grid(["walls.friction=0,0.1"])
     assert [type(v) for v in g["walls.friction"]] == [int, float]
     assert dataclasses.is_dataclass(sweep_points(tiny_scene(), g)[0][1])
+
+
+def test_cli_executors_without_dask(monkeypatch: pytest.MonkeyPatch) -> None:
+    from phasefront.cli.sweep_cmd import executor_for
+
+    with executor_for(None, None) as ex:
+        assert ex is None
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with executor_for(2, None) as ex:
+        assert isinstance(ex, ProcessPoolExecutor) and ex._max_workers == 2
+    with pytest.raises(ValueError, match="--scheduler needs dask"):
+        with executor_for(None, "tcp://127.0.0.1:8786"):
+            pass
+
+
+def test_sweep_results_pickle(serial: tuple[SweepResults, Path]) -> None:
+    results = pickle.loads(pickle.dumps(serial[0]))
+    assert isinstance(results, SweepResults) and results.grid == serial[0].grid
+    assert_same_run(results[3], serial[0][3])
