@@ -1,4 +1,4 @@
-"""``phasefront maxwell`` and ``phasefront demo``."""
+"""``phasefront maxwell`` (the demo is tested in test_cli_demo.py)."""
 
 from __future__ import annotations
 
@@ -55,11 +55,3 @@ def test_user_errors_one_line_exit_2(argv: list[str], match: str,
     err = capsys.readouterr().err
     assert err.startswith("phasefront: error: ") and match in err
     assert err.count("\n") == 1 and "Traceback" not in err
-
-
-def test_demo_writes_json_and_png(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:  # type: ignore[no-untyped-def]
-    out = tmp_path / "demo"
-    assert main(["demo", "--out", str(out)]) == 0
-    data = json.loads((out / "maxwell.json").read_text())
-    assert data["p_t"] == pytest.approx(pf.maxwell(RingBuckling()).p_t)
-    assert (out / "maxwell.png").stat().st_size > 1000
