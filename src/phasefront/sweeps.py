@@ -30,6 +30,7 @@ Importing this module loads numpy only (no dask, no pandas, no matplotlib).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import itertools
 import math
@@ -143,20 +144,31 @@ def sweep_points(base_scene: Scene, grid: Mapping[str, Sequence[Any]]) -> list[t
     ------
     SceneError
         Unknown key, empty or non-list values, or a value the scene rejects (the message names
-        the key).
+        the key); also what :func:`phasefront.scenes.validate_physics` rejects, where it exists
+        (checks against the energy's Maxwell data, such as the stroke).
     """
+    from . import scenes
+
     checked = _check_grid(base_scene, grid)
     keys = list(checked)
+    preflight = getattr(scenes, "validate_physics", None)
     points = []
     for combo in itertools.product(*checked.values()):
         values = dict(zip(keys, combo))
         scene = base_scene.replace(values) if values else base_scene
         scene.to_dict()  # it must be writable: workers receive TOML text
+        if preflight is not None:
+            preflight(scene)
         points.append((values, scene))
     return points
 
 
 # -- one run as plain data ---------------------------------------------------------------------
+#: Number fields of a MaxwellResult carried by a record (its energy comes from the scene).
+_MAXWELL_FIELDS = ("lam_L", "lam_H", "p_t", "lam_spinodal_L", "lam_spinodal_H", "p_spinodal_L",
+                   "p_spinodal_H", "min_d2phi", "converged", "iterations", "within")
+
+
 def run_record(scene_toml: str, directory: str | None = None) -> dict[str, Any]:
     """Run the scene given as TOML text and return the run as plain data.
 
@@ -175,35 +187,29 @@ def run_record(scene_toml: str, directory: str | None = None) -> dict[str, Any]:
     Returns
     -------
     dict
-        Keys ``scene_toml``, ``history``, ``stop_reason``, ``snapshots`` (list of ``(time,
-        fields)``), ``maxwell`` (number fields of the MaxwellResult or ``None``), ``runtime``,
-        ``profile``, ``stats``, ``events``, ``warnings``, ``directory``.
+        One entry per field of :class:`~phasefront.result.Result`, with ``scene`` as its TOML
+        text, ``snapshots`` as ``(time, fields)`` pairs, ``maxwell`` as the numbers of the
+        MaxwellResult (or ``None``), ``directory`` as a string; the other fields as they are.
     """
     from .scenes import Scene
     from .simulate import run
 
     scene = Scene.from_dict(tomllib.loads(scene_toml))
     result = run(scene, progress=False, directory=directory)
-    mx = result.maxwell
-    maxwell_fields = None
-    if mx is not None:
-        maxwell_fields = {name: getattr(mx, name) for name in (
-            "lam_L", "lam_H", "p_t", "lam_spinodal_L", "lam_spinodal_H", "p_spinodal_L",
-            "p_spinodal_H", "min_d2phi", "converged", "iterations", "within")}
-    return {
-        "scene_toml": scene_toml,
-        "history": {k: np.asarray(v) for k, v in result.history.items()},
-        "stop_reason": str(result.stop_reason),
-        "snapshots": [(float(s.time), {k: np.asarray(v) for k, v in s.fields.items()})
-                      for s in result.snapshots],
-        "maxwell": maxwell_fields,
-        "runtime": float(result.runtime),
-        "profile": dict(result.profile),
-        "stats": dict(result.stats),
-        "events": [dict(e) for e in result.events],
-        "warnings": [str(w) for w in result.warnings],
-        "directory": None if result.directory is None else str(result.directory),
-    }
+    record: dict[str, Any] = {}
+    for f in dataclasses.fields(result):
+        value = getattr(result, f.name)
+        if f.name == "scene":
+            value = scene_toml
+        elif f.name == "snapshots":
+            value = [(float(s.time), {k: np.asarray(v) for k, v in s.fields.items()})
+                     for s in value]
+        elif f.name == "maxwell":
+            value = None if value is None else {k: getattr(value, k) for k in _MAXWELL_FIELDS}
+        elif f.name == "directory":
+            value = None if value is None else str(value)
+        record[f.name] = value
+    return record
 
 
 def result_from_record(record: Mapping[str, Any], scene: Scene | None = None) -> Result:
@@ -214,24 +220,23 @@ def result_from_record(record: Mapping[str, Any], scene: Scene | None = None) ->
     record
         The plain-data record.
     scene
-        The run's scene if already at hand (otherwise parsed from ``record["scene_toml"]``);
-        its energy becomes ``Result.maxwell.energy``.
+        The run's scene if already at hand (otherwise parsed from ``record["scene"]``); its
+        energy becomes ``Result.maxwell.energy``.
     """
     from .common_tangent import MaxwellResult
     from .result import Result, Snapshot
     from .scenes import Scene
 
+    values = dict(record)
     if scene is None:
-        scene = Scene.from_dict(tomllib.loads(record["scene_toml"]))
-    mx = record["maxwell"]
-    maxwell = None if mx is None else MaxwellResult(energy=scene.material.energy, **mx)
-    return Result(
-        scene=scene, history=dict(record["history"]), stop_reason=record["stop_reason"],
-        snapshots=[Snapshot(time=t, fields=dict(f)) for t, f in record["snapshots"]],
-        maxwell=maxwell, runtime=record["runtime"], profile=dict(record["profile"]),
-        stats=dict(record["stats"]), events=list(record["events"]),
-        warnings=list(record["warnings"]),
-        directory=None if record["directory"] is None else Path(record["directory"]))
+        scene = Scene.from_dict(tomllib.loads(values["scene"]))
+    values["scene"] = scene
+    values["snapshots"] = [Snapshot(time=t, fields=dict(f)) for t, f in values["snapshots"]]
+    mx = values.get("maxwell")
+    values["maxwell"] = None if mx is None else MaxwellResult(energy=scene.material.energy, **mx)
+    if values.get("directory") is not None:
+        values["directory"] = Path(values["directory"])
+    return Result(**values)
 
 
 def point_directory_name(index: int, count: int) -> str:

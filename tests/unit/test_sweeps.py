@@ -138,16 +138,48 @@ def test_empty_grid_runs_the_base_scene_once() -> None:
     assert len(points) == 1 and points[0][1] == tiny_scene()
 
 
-def test_failing_point_names_itself() -> None:
-    # a stroke shorter than the seed's initial displacement is only detected by the run
+class FailingExecutor(RecordingExecutor):
+    """Its second submission fails as a run on a worker would."""
+
+    def submit(self, fn: Any, /, *args: Any, **kwargs: Any) -> Future[Any]:
+        self.submitted += 1
+        fut: Future[Any] = Future()
+        if self.submitted == 2:
+            fut.set_exception(pf.NoTransformation("convex on the worker"))
+        else:
+            fut.set_result(fn(*args, **kwargs))
+        return fut
+
+
+def test_failing_point_names_itself(monkeypatch: pytest.MonkeyPatch) -> None:
+    grid = {"walls.friction": [0.0, 0.3]}
+    with pytest.raises(pf.NoTransformation, match="convex on the worker") as info:
+        sweep(tiny_scene(), grid, executor=FailingExecutor())
+    assert "in sweep point 1: {'walls.friction': 0.3}" in info.value.__notes__
+
+    import phasefront.sweeps as sweeps_module
+
+    def fail(scene_toml: str, directory: str | None = None) -> dict[str, Any]:
+        raise RuntimeError("run failed")
+
+    monkeypatch.setattr(sweeps_module, "run_record", fail)
+    with pytest.raises(RuntimeError, match="run failed") as info2:
+        sweep(tiny_scene(), grid)  # serially too
+    assert "in sweep point 0: {'walls.friction': 0.0}" in info2.value.__notes__
+
+
+def test_physics_checks_run_before_launch(monkeypatch: pytest.MonkeyPatch) -> None:
+    from phasefront import scenes
+
+    def validate_physics(scene: pf.Scene) -> None:
+        if scene.ram.stroke is not None and scene.ram.stroke < 0.001:
+            raise SceneError("ram.stroke", "too short")
+
+    monkeypatch.setattr(scenes, "validate_physics", validate_physics, raising=False)
     ex = RecordingExecutor()
-    with pytest.raises(SceneError, match="ram.stroke") as info:
-        sweep(tiny_scene(), {"ram.stroke": [0.0005]}, executor=ex)
-    assert ex.submitted == 1
-    assert any("sweep point 0: {'ram.stroke': 0.0005}" in n for n in info.value.__notes__)
-    with pytest.raises(SceneError, match="ram.stroke") as info:
-        sweep(tiny_scene(), {"ram.stroke": [0.0005]})  # serially too
-    assert any("sweep point 0" in n for n in info.value.__notes__)
+    with pytest.raises(SceneError, match="ram.stroke: too short"):
+        sweep(tiny_scene(), {"ram.stroke": [0.001, 0.0005]}, executor=ex)
+    assert ex.submitted == 0
 
 
 # -- records, pickling -------------------------------------------------------------------------
