@@ -1,0 +1,195 @@
+"""Write the example notebooks (without outputs) from the cell sources below.
+
+Run ``.venv/bin/python notebooks/make_notebooks.py`` after editing; the .ipynb files are
+committed stripped of outputs and executed by tests/examples/test_notebooks.py.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import nbformat
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+
+HERE = Path(__file__).resolve().parent
+
+SETUP = """\
+import os
+import numpy as np
+import matplotlib.pyplot as plt
+import phasefront as pf
+from phasefront import theory
+SMALL = os.environ.get("PHASEFRONT_SMALL") == "1"  # CI: smaller sizes"""
+
+NOTEBOOKS: dict[str, list[tuple[str, str]]] = {
+    "01_maxwell_construction": [
+        ("md", "# 01 — The Maxwell construction\n\nThe energy per unit reference volume "
+         "φ(λ) of the wet aggregate is nonconvex (Gioia & Cuitiño, PRL 88, 204302, 2002, Fig. 3e). "
+         "Two phases L (loose) and H (dense) coexist at the transformation pressure p_t given by "
+         "the common tangent: `p_t = −(φ(λ_L) − φ(λ_H))/(λ_L − λ_H) = −φ'(λ_L) = −φ'(λ_H)`."),
+        ("code", SETUP),
+        ("code", "from phasefront.energy import RingBuckling, Quartic\n"
+         "energy = RingBuckling()\n"
+         "mx = pf.maxwell(energy)\n"
+         "print(f'lambda_L = {mx.lam_L:.6f}, lambda_H = {mx.lam_H:.6f}, p_t = {mx.p_t:.2f} Pa')\n"
+         "rho0 = 950.0\n"
+         "print('densities (kg/m^3):', [round(float(r), 1) for r in mx.densities(rho0)])"),
+        ("md", "The common tangent: equal slopes at both stretches, and the chord has the same slope."),
+        ("code", "chord = -(energy.phi(mx.lam_L) - energy.phi(mx.lam_H)) / (mx.lam_L - mx.lam_H)\n"
+         "assert abs(float(chord) - mx.p_t) < 1e-8 * mx.p_t\n"
+         "assert abs(float(energy.pressure(mx.lam_L)) - mx.p_t) < 1e-8 * mx.p_t\n"
+         "assert abs(float(energy.pressure(mx.lam_H)) - mx.p_t) < 1e-8 * mx.p_t"),
+        ("md", "Against a closed form: the quartic `k (λ−l₁)²(λ−l₂)² + mλ` has `λ_H = l₁`, "
+         "`λ_L = l₂`, `p_t = −m` exactly (physics.md §2)."),
+        ("code", "q = Quartic(k=2.0, m=-0.05)\n"
+         "rq = pf.maxwell(q)\n"
+         "lam_L, lam_H, p_t = q.closed_form()\n"
+         "print(rq.lam_L - float(lam_L), rq.lam_H - float(lam_H), rq.p_t - float(p_t))\n"
+         "assert abs(rq.p_t - float(p_t)) < 1e-10 and abs(rq.lam_L - float(lam_L)) < 1e-8"),
+        ("code", "from phasefront.viz.maxwell_plot import plot_maxwell\n"
+         "fig = plot_maxwell(mx)"),
+    ],
+    "02_column_against_theory": [
+        ("md", "# 02 — Ram compaction of a column against theory\n\nA frictionless column "
+         "starts in the Maxwell state (L at λ_L, a thin H layer at the ram); the ram moves at "
+         "speed v. With viscosity η and capillarity κ the front is a travelling wave and the ram "
+         "pressure sits on the plateau `p_t + η v I/[λ]²` (physics.md §4), "
+         "`I = ∫ √(2ΔW/κ) dλ`."),
+        ("code", SETUP),
+        ("code", "scene = pf.Scene.from_dict({\n"
+         "    'geometry': {'kind': 'column', 'height': 0.2, 'elements': 160 if SMALL else 400},\n"
+         "    'ram': {'velocity': 1e-3, 'stroke': 0.02 if SMALL else 0.039},\n"
+         "    'initial': {'state': 'maxwell', 'seed': 0.01},\n"
+         "    'output': {'every': 1.0},\n"
+         "})\n"
+         "result = pf.run(scene)\n"
+         "print(result.stop_reason, f'{result.runtime:.1f} s')"),
+        ("code", "mx, mat = result.maxwell, scene.material\n"
+         "plateau_theory = float(theory.plateau_pressure(mat.energy, mx, mat.viscosity,\n"
+         "                                               mat.capillarity, scene.ram.velocity))\n"
+         "plateau_run = result.plateau_pressure()\n"
+         "print(f'p_t = {mx.p_t:.2f} Pa, plateau theory = {plateau_theory:.2f} Pa, '\n"
+         "      f'run = {plateau_run:.2f} Pa, relative error {plateau_run / plateau_theory - 1:.1e}')\n"
+         "assert abs(plateau_run / plateau_theory - 1) < 2e-3"),
+        ("code", "from phasefront.viz import plots\n"
+         "fig, axes = plt.subplots(1, 2, figsize=(12, 4), constrained_layout=True)\n"
+         "plots.plot_pressure_displacement(result, ax=axes[0])\n"
+         "plots.plot_front(result, ax=axes[1]);"),
+        ("md", "The front speed in the lab frame is `v ρ_H/(ρ_H − ρ_L)` (rigid phases)."),
+        ("code", "h = result.history\n"
+         "sel = h['alpha'] > 0.2\n"
+         "speed = np.polyfit(h['time'][sel], (h['ram_displacement'] + h['front_position'])[sel], 1)[0]\n"
+         "predicted = scene.ram.velocity * mx.lam_L / (mx.lam_L - mx.lam_H)\n"
+         "print(f'front speed {speed * 1e3:.3f} mm/s, kinematic {predicted * 1e3:.3f} mm/s')\n"
+         "assert abs(speed / predicted - 1) < 0.02"),
+    ],
+    "03_wall_friction": [
+        ("md", "# 03 — Wall friction: one front versus a stratified mixture\n\nWith wall "
+         "friction (Janssen) the ram carries the highest pressure: one H nucleus forms at the ram "
+         "and a single front sweeps down, with `p_ram = p_t exp(c x_f)` (physics.md §5). Without "
+         "friction but with a heterogeneous aggregate, nuclei form in many places: a stratified "
+         "mixture (§6)."),
+        ("code", SETUP + "\nfrom pathlib import Path\nfrom phasefront.viz import plots\n"
+         "n = 200 if SMALL else 400"),
+        ("code", "friction = pf.run({\n"
+         "    'geometry': {'elements': n, 'diameter': 0.05},\n"
+         "    'walls': {'friction': 0.15},\n"
+         "    'ram': {'velocity': 1e-3, 'stroke': 0.03 if SMALL else 0.044},\n"
+         "    'output': {'every': 1.0},\n"
+         "})\n"
+         "stratified = pf.run({\n"
+         "    'geometry': {'elements': n},\n"
+         "    'ram': {'velocity': 1e-3},\n"
+         "    'heterogeneity': {'amplitude': 300.0, 'correlation_length': 0.005, 'seed': 3},\n"
+         "    'output': {'every': 1.0},\n"
+         "})\n"
+         "for name, r in [('friction', friction), ('stratified', stratified)]:\n"
+         "    print(name, r.stop_reason, 'max H domains:', int(np.nanmax(r.history['h_domains'])),\n"
+         "          'nucleations:', r.summary()['nucleation_events'])"),
+        ("code", "assert np.nanmax(friction.history['h_domains']) == 1\n"
+         "assert np.nanmax(stratified.history['h_domains']) >= 3"),
+        ("md", "The ram pressure against the sharp-interface reference "
+         "(`theory.sharp_interface_reference`, with the friction term φ_f treated as the "
+         "rate-independent resistance the model uses):"),
+        ("code", "h = friction.history\n"
+         "sc = friction.scene\n"
+         "c = plots.friction_coefficient_of(sc)\n"
+         "ref = theory.sharp_interface_reference(plots._loading_energy(sc), friction.maxwell, c,\n"
+         "                                       sc.geometry.height, h['ram_displacement'])\n"
+         "sel = h['front_position'] > 0.012\n"
+         "err = np.max(np.abs(h['ram_pressure'][sel] / ref.p_ram[sel] - 1))\n"
+         "print(f'c = {c:.2f} 1/m; max relative deviation from the reference: {err:.3f}')\n"
+         "assert err < 0.03"),
+        ("code", "fig, axes = plt.subplots(2, 2, figsize=(12, 8), constrained_layout=True)\n"
+         "plots.plot_pressure_displacement(friction, ax=axes[0, 0])\n"
+         "plots.plot_spacetime(friction, ax=axes[0, 1])\n"
+         "plots.plot_pressure_displacement(stratified, ax=axes[1, 0])\n"
+         "plots.plot_spacetime(stratified, ax=axes[1, 1]);"),
+    ],
+    "04_cell_pyvista": [
+        ("md", "# 04 — The quasi-2D cell rendered with pyvista\n\nThe paper's cell: a plane "
+         "finite-strain model whose front and back plates carry friction as a body force "
+         "`c_p = 2 μ_p K/t` (physics.md §9). The 2D model is still slow, so this notebook uses a "
+         "small mesh and a few steps of the model's own loop (`plane.march`), then renders the "
+         "last frame off-screen."),
+        ("code", SETUP + "\nfrom pathlib import Path\nfrom phasefront.simulate import build_model\n"
+         "from phasefront.plane.march import march\n"
+         "from phasefront.loading.ram import ram_from_scene"),
+        ("code", "scene = pf.Scene.from_dict({\n"
+         "    'geometry': {'kind': 'cell', 'height': 0.2, 'width': 0.2, 'thickness': 0.0019,\n"
+         "                 'elements': 10 if SMALL else 30, 'lateral_elements': 4 if SMALL else 12},\n"
+         "    'walls': {'plate_friction': 0.01},\n"
+         "    'ram': {'velocity': 1e-3},\n"
+         "})\n"
+         "model = build_model(scene)\n"
+         "ram = ram_from_scene(scene.ram, 0.04, 0.0)\n"
+         "out = march(model, ram.control, ram.end_time, dt0=0.5, dt_max=2.0,\n"
+         "            max_steps=20 if SMALL else 40)\n"
+         "row = out.rows[-1]\n"
+         "assert row['time'] > 10.0\n"
+         "print(out.reason, out.steps, 'steps; ram', round(row['ram_pressure'], 1), 'Pa, bottom',\n"
+         "      round(row['bottom_pressure'], 1), 'Pa')"),
+        ("md", "Laterally uniform and sliding everywhere (after ~10 s here, once the friction "
+         "is mobilised through the whole height), the cell is Janssen's column: "
+         "`p_bottom/p_ram = exp(−c_p x)` with x the current height."),
+        ("code", "c_p = 2 * scene.walls.plate_friction * scene.walls.lateral_ratio / scene.geometry.thickness\n"
+         "x = scene.geometry.height - row['ram_displacement']\n"
+         "expected = float(theory.janssen_pressure(1.0, c_p, x))\n"
+         "ratio = row['bottom_pressure'] / row['ram_pressure']\n"
+         "print(f'transmitted ratio {ratio:.4f}, Janssen {expected:.4f}')\n"
+         "assert abs(ratio / expected - 1) < 0.02"),
+        ("code", "import tempfile\n"
+         "from phasefront.io import write_frame\n"
+         "from phasefront.viz.render import render_frame\n"
+         "frame = model.frame(out.state)\n"
+         "tmp = Path(tempfile.mkdtemp())\n"
+         "vtu = write_frame(tmp / 'cell.vtu', frame.points, frame.cells, frame.point_data,\n"
+         "                  frame.cell_data or None)\n"
+         "png = render_frame(vtu, tmp / 'cell.png', field='density', window_size=(320, 240))\n"
+         "print(png, png.stat().st_size, 'bytes')\n"
+         "assert png.stat().st_size > 1000"),
+        ("code", "from IPython.display import Image\nImage(filename=str(png))"),
+    ],
+}
+
+
+def build(name: str, cells: list[tuple[str, str]]) -> nbformat.NotebookNode:
+    nb = new_notebook(cells=[new_markdown_cell(src) if kind == "md" else new_code_cell(src)
+                             for kind, src in cells])
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    nb.metadata["language_info"] = {"name": "python"}
+    return nb
+
+
+def main() -> None:
+    for name, cells in NOTEBOOKS.items():
+        nb = build(name, cells)
+        text = nbformat.writes(nb)
+        if "from pathlib import Path" not in text and "Path(" in text:
+            raise SystemExit(f"{name}: uses Path without importing it")
+        (HERE / f"{name}.ipynb").write_text(text)
+
+
+if __name__ == "__main__":
+    main()
