@@ -4,8 +4,16 @@ Files (only with ``output.directory``): ``scene.toml`` (a copy), ``history.csv``
 atomically every few seconds and at the end), ``summary.json``, ``checkpoint.npz`` (every
 ``numerics.checkpoint_every`` steps, at the end and on interruption), and with ``output.vtk``
 ``frames.pvd`` + ``frames_NNNNN.vtu``. SIGINT/SIGTERM finish the current step, write everything
-and return with ``stop_reason = "interrupted"``; ``run(scene, resume=True)`` continues from the
-checkpoint and ends exactly where an uninterrupted run ends.
+and return with ``stop_reason = "interrupted"`` (a second signal during the same step aborts at
+once with :class:`KeyboardInterrupt`, after flushing the history and frames; the checkpoint
+then is the last periodic one); ``run(scene, resume=True)`` continues from the checkpoint and
+ends exactly where an uninterrupted run ends: the same steps, bit-identical history, the same
+frames and snapshots (a frame or snapshot taken at the interruption time, which is not an output
+time, is dropped on resume).
+
+Before building the model, :func:`~phasefront.scenes.validate_physics` checks the scene against
+its energy's Maxwell data (stroke vs. the energy's domain, tabulated ranges) and raises
+:class:`~phasefront.errors.SceneError` naming the key.
 """
 
 from __future__ import annotations
@@ -26,10 +34,11 @@ from .errors import SceneError
 from .loading.ram import ram_from_scene
 from .result import Result
 from .scenes import Scene
-from .stepping.driver import DriverState, StepControls, drive
+from .scenes.physics import validate_physics
+from .stepping.driver import DriverState, StepControls, _row, drive
 from .stepping.model import Model
 from .stepping.trackers import (CheckpointTracker, EventTracker, HistoryTracker, ProgressTracker,
-                                SnapshotTracker, VtkTracker, restore_payload)
+                                SnapshotTracker, VtkTracker, restore_payload, restore_snapshots)
 
 __all__ = ["run", "build_model"]
 
@@ -53,14 +62,22 @@ def build_model(scene: Scene) -> Model:
 
 @contextlib.contextmanager
 def _interruptible() -> Iterator[list[bool]]:
-    """Turn SIGINT/SIGTERM into a flag the loop checks between steps (main thread only)."""
+    """Turn SIGINT/SIGTERM into a flag the loop checks between steps (main thread only).
+
+    A second signal before the loop has stopped raises :class:`KeyboardInterrupt` (the user
+    insists); the driver still flushes history and frames before it propagates.
+    """
     flag = [False]
     if threading.current_thread() is not threading.main_thread():
         yield flag
         return
 
     def handler(signum: int, frame: Any) -> None:
+        if flag[0]:
+            raise KeyboardInterrupt(f"signal {signum} received twice")
         flag[0] = True
+        log.warning("signal %d: finishing the current step, then writing everything "
+                    "(send it again to abort at once)", signum)
 
     old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
@@ -95,6 +112,10 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     """
     if isinstance(scene, dict):
         scene = Scene.from_dict(scene)
+    if not isinstance(scene, Scene):
+        raise SceneError("scene", f"must be a Scene or a dict of sections, got "
+                         f"{type(scene).__name__}")
+    validate_physics(scene)
     outdir = Path(directory) if directory is not None else (
         Path(scene.output.directory) if scene.output.directory else None)
     if resume and outdir is None:
@@ -104,6 +125,7 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     scene_toml = scene.to_toml() if outdir is not None else ""
 
     history_rows: list[dict[str, float]] = []
+    restored_snapshots: list[Any] = []
     ds: DriverState | None = None
     if resume:
         from .io.checkpoint import load_checkpoint
@@ -113,9 +135,11 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
             raise SceneError("output.directory", f"nothing to resume: {ck} does not exist")
         arrays, meta = load_checkpoint(ck)
         if meta.get("scene") != scene_toml:
-            raise SceneError("", f"{ck} belongs to a different scene; refusing to resume")
+            raise SceneError("output.directory", f"{ck} belongs to a different scene (its scene.toml differs); refusing to resume — use a new directory or the original scene")
         cols = meta["history_columns"]
-        history_rows = [dict(zip(cols, map(float, r))) for r in np.atleast_2d(arrays.pop("history"))]
+        hist = np.asarray(arrays.pop("history"), dtype=float).reshape(-1, len(cols))
+        history_rows = [dict(zip(cols, map(float, r))) for r in hist]
+        restored_snapshots = restore_snapshots(arrays, list(meta.get("snapshot_times", [])))
         ds = restore_payload(arrays, meta)
 
     state0 = model.initial_state() if ds is None else None
@@ -138,16 +162,25 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
         outdir.mkdir(parents=True, exist_ok=True)
         if not resume:
             scene.to_toml(outdir / "scene.toml")
+    # On resume keep only frames and snapshots up to the last output time reached (and the
+    # initial state): one taken at the interruption time is not part of an uninterrupted run.
+    keep_until = None
+    if ds is not None:
+        reached = float(out_times[ds.output_index - 1]) if ds.output_index > 0 else 0.0
+        keep_until = reached * (1 + 1e-12) + 1e-300
+        restored_snapshots = [sn for sn in restored_snapshots if sn.time < keep_until]
     history = HistoryTracker(outdir / "history.csv" if outdir else None, rows=history_rows)
-    snaps = SnapshotTracker(model)
-    trackers: list[Any] = [history, snaps, EventTracker(log.info)]
+    snaps = SnapshotTracker(model, restored_snapshots)
+    domains = history_rows[-1].get("h_domains") if history_rows else None
+    trackers: list[Any] = [history, snaps, EventTracker(log.info, domains)]
     vtk = None
     if scene.output.vtk and outdir is not None:
-        vtk = VtkTracker(model, outdir, resume_after=float(ds.state["t"]) if ds else None)
+        vtk = VtkTracker(model, outdir, resume_after=keep_until)
         trackers.append(vtk)
     if outdir is not None:
         trackers.append(CheckpointTracker(outdir / "checkpoint.npz", num.checkpoint_every, history,
-                                          scene_toml))
+                                          scene_toml, snaps,
+                                          every_s=num.checkpoint_interval or 0.0))
     show = sys.stderr.isatty() if progress is None else progress
     if show:
         try:
@@ -158,8 +191,6 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     if ds is None:
         assert state0 is not None
         ds = DriverState(state=state0, older=None, dt_next=controls.dt_initial)
-        from .stepping.driver import _row
-
         row0 = _row(model, ds, 0.0, 0)
         history.add(row0)
         snaps.take(state0)

@@ -21,7 +21,7 @@ from .tabulated import Tabulated
 __all__ = [
     "Energy", "Sum", "Scaled", "DerivativeCheck", "Custom", "TwoParabola", "Quartic",
     "RingBuckling", "RingTangent", "BucklingRelaxation", "FrictionWork", "Tabulated",
-    "MODELS", "from_dict",
+    "MODELS", "from_dict", "check_energy",
 ]
 
 #: Scene-file model names and the classes they build.
@@ -32,13 +32,62 @@ MODELS: dict[str, type[Energy]] = {
 }
 
 
+def _numbers(value: Any, path: str) -> Any:
+    """A finite number or a (nested) list of finite numbers, else a SceneError naming ``path``."""
+    from ..errors import SceneError
+
+    if isinstance(value, list):
+        if not value:
+            raise SceneError(path, "must be a number or a non-empty list of numbers, got []")
+        return [_numbers(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(path, f"must be a number (or list of numbers), got {value!r}")
+    try:
+        ok = np.isfinite(float(value))
+    except OverflowError:
+        ok = False
+    if not ok:
+        raise SceneError(path, f"must be finite, got {value!r}")
+    return value
+
+
+def check_energy(energy: Energy, key: str = "material.energy") -> Energy:
+    """Refuse an energy a run cannot use: a batch, a domain that is not ``0 < lo < hi < ∞``,
+    or non-finite φ, φ', φ'' at stretches inside the domain. Returns ``energy``."""
+    from ..errors import SceneError
+
+    try:
+        shape = energy.batch_shape
+        lo, hi = (float(v) for v in energy.domain)
+    except (TypeError, ValueError, ArithmeticError) as exc:
+        raise SceneError(key, str(exc)) from None
+    if shape != ():
+        raise SceneError(key, f"must be a single energy; list-valued parameters make a batch of "
+                         f"shape {shape} (use a sweep for several)")
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0.0 < lo < hi):
+        raise SceneError(key, f"its domain of stretches must satisfy 0 < lam_min < lam_max < inf, "
+                         f"got [{lo:g}, {hi:g}]")
+    lam = lo + (hi - lo) * np.linspace(0.01, 0.99, 99)
+    with np.errstate(all="ignore"):
+        for name in ("phi", "dphi", "d2phi"):
+            values = np.asarray(getattr(energy, name)(lam), dtype=float)
+            if not np.all(np.isfinite(values)):
+                bad = float(lam[~np.isfinite(values)][0])
+                raise SceneError(key, f"{name}(λ) is not finite at λ = {bad:.6g} inside its domain "
+                                 f"[{lo:g}, {hi:g}]; check the parameters")
+    return energy
+
+
 def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
     """Build an energy from ``{"model": name, **parameters}`` (a scene-file table).
 
     ``{"model": "sum", "terms": [...]}`` and ``{"model": "scaled", "factor": f, "energy": {...}}``
-    compose. Errors name ``key`` and list what is allowed.
+    compose. Errors (:class:`~phasefront.errors.SceneError`) name the dotted key (``key`` or one
+    of its parameters), suggest the closest allowed name for a typo, and say what is allowed;
+    the result passes :func:`check_energy`.
     """
     from ..errors import SceneError
+    from ..scenes.fields import unknown_key
 
     if not isinstance(table, dict):
         raise SceneError(key, f"must be a table with a 'model' key, got {type(table).__name__}")
@@ -47,32 +96,65 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
     allowed = sorted([*MODELS, "sum", "scaled"])
     if name is None:
         raise SceneError(f"{key}.model", f"missing; allowed: {', '.join(allowed)}")
+    if not isinstance(name, str):
+        raise SceneError(f"{key}.model", f"must be a model name, got {name!r}; allowed: "
+                         f"{', '.join(allowed)}")
     if name == "sum":
         terms = params.pop("terms", None)
-        if not isinstance(terms, list) or not terms or params:
-            raise SceneError(key, "a sum takes exactly one key 'terms', a non-empty list of tables")
-        return Sum(tuple(from_dict(t, f"{key}.terms[{i}]") for i, t in enumerate(terms)))
+        if params:
+            raise unknown_key(f"{key}.{next(iter(params))}", next(iter(params)), ["model", "terms"],
+                              "key of a sum")
+        if not isinstance(terms, list) or not terms:
+            raise SceneError(f"{key}.terms", "a sum takes 'terms', a non-empty list of energy tables")
+        return check_energy(_build(Sum, key, tuple(
+            from_dict(t, f"{key}.terms[{i}]") for i, t in enumerate(terms))), key)
     if name == "scaled":
-        if set(params) != {"factor", "energy"}:
-            raise SceneError(key, "a scaled energy takes exactly the keys 'factor' and 'energy'")
-        return Scaled(from_dict(params["energy"], f"{key}.energy"), np.asarray(params["factor"], float))
+        extra = sorted(set(params) - {"factor", "energy"}, key=str)
+        if extra:
+            raise unknown_key(f"{key}.{extra[0]}", extra[0], ["model", "factor", "energy"],
+                              "key of a scaled energy")
+        for required in ("factor", "energy"):
+            if required not in params:
+                raise SceneError(f"{key}.{required}", "required for a scaled energy")
+        factor = params["factor"]
+        if isinstance(factor, bool) or not isinstance(factor, (int, float)) or not (
+                np.isfinite(float(factor)) and factor > 0):
+            raise SceneError(f"{key}.factor", f"must be a finite number > 0, got {factor!r}")
+        return check_energy(Scaled(from_dict(params["energy"], f"{key}.energy"),
+                                   np.asarray(float(factor))), key)
     if name not in MODELS:
-        raise SceneError(f"{key}.model", f"unknown model {name!r}; allowed: {', '.join(allowed)}")
+        raise SceneError(f"{key}.model", f"unknown model {name!r}{_close(name, allowed)}; "
+                         f"allowed: {', '.join(allowed)}")
     cls = MODELS[name]
     import inspect
 
     accepted = [p for p in inspect.signature(cls).parameters]
-    unknown = sorted(set(params) - set(accepted))
+    unknown = sorted(set(params) - set(accepted), key=str)
     if unknown:
-        raise SceneError(f"{key}.{unknown[0]}",
-                         f"unknown parameter of model {name!r}; allowed: {', '.join(accepted)}")
-    for pkey, value in params.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float, list)):
-            raise SceneError(f"{key}.{pkey}", f"must be a number (or list), got {value!r}")
-        if isinstance(value, (int, float)) and not np.isfinite(value):
-            raise SceneError(f"{key}.{pkey}", f"must be finite, got {value!r}")
+        raise unknown_key(f"{key}.{unknown[0]}", unknown[0], accepted,
+                          f"parameter of model {name!r}")
+    for pname, par in inspect.signature(cls).parameters.items():
+        if par.default is inspect.Parameter.empty and pname not in params:
+            raise SceneError(f"{key}.{pname}", f"required for model {name!r}")
+    clean = {pkey: _numbers(value, f"{key}.{pkey}") for pkey, value in params.items()}
+    return check_energy(_build(cls, key, **{
+        k: (np.asarray(v, float) if isinstance(v, list) and name != "tabulated" else v)
+        for k, v in clean.items()}), key)
+
+
+def _close(name: str, allowed: list[str]) -> str:
+    from ..scenes.fields import suggest
+
+    return suggest(name, allowed)
+
+
+def _build(cls: Any, key: str, *args: Any, **kwargs: Any) -> Energy:
+    """``cls(*args, **kwargs)`` with constructor errors turned into a SceneError naming ``key``."""
+    from ..errors import SceneError
+
     try:
-        return cls(**{k: (np.asarray(v, float) if isinstance(v, list) and name != "tabulated" else v)
-                      for k, v in params.items()})
-    except (TypeError, ValueError) as exc:
-        raise SceneError(key, str(exc)) from exc
+        return cls(*args, **kwargs)  # type: ignore[no-any-return]
+    except (TypeError, ValueError, ArithmeticError) as exc:
+        if isinstance(exc, SceneError):
+            raise
+        raise SceneError(key, str(exc)) from None

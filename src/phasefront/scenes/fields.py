@@ -8,6 +8,7 @@ and raises :class:`~phasefront.errors.SceneError` naming the dotted key and what
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
@@ -15,27 +16,50 @@ from typing import Any, TypeVar
 from ..errors import SceneError
 
 __all__ = ["key", "section_from_dict", "section_to_dict", "Check", "positive", "non_negative",
-           "one_of", "integer_at_least", "table_of_pairs", "fraction", "finite"]
+           "one_of", "integer_at_least", "table_of_pairs", "fraction", "finite", "suggest",
+           "unknown_key"]
+
+#: Largest integer a TOML file can hold (64-bit signed).
+TOML_INT_MAX = 2**63 - 1
 
 Check = Callable[[str, Any], Any]
 T = TypeVar("T")
 
 
-def key(default: Any, doc: str, unit: str = "", check: Check | None = None) -> Any:
-    """Declare a scene key: its default, documentation, SI unit and validator."""
-    meta = {"doc": doc, "unit": unit, "check": check}
+def key(default: Any, doc: str, unit: str = "", check: Check | None = None,
+        unit_in_errors: bool = True) -> Any:
+    """Declare a scene key: its default, documentation, SI unit and validator.
+
+    ``unit_in_errors``: append ``(in <unit>)`` to the key's error messages (off for tables whose
+    sub-keys have units of their own).
+    """
+    meta = {"doc": doc, "unit": unit, "check": check, "unit_in_errors": unit_in_errors}
     if isinstance(default, (list, dict)):
         return dataclasses.field(default_factory=lambda: default.copy(), metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
 
 
+def suggest(name: Any, allowed: Sequence[str]) -> str:
+    """``" (did you mean 'x'?)"`` for the allowed name closest to ``name`` (difflib), or ``""``."""
+    close = difflib.get_close_matches(str(name), list(allowed), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def unknown_key(path: str, name: Any, allowed: Sequence[str], what: str = "key") -> SceneError:
+    """The error for an unknown ``name`` at ``path``: the closest allowed one and the list."""
+    return SceneError(path, f"unknown {what}{suggest(name, allowed)}; allowed: {', '.join(allowed)}")
+
+
 def _number(path: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(path, f"must be a number, got {value!r} ({type(value).__name__})")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an int beyond the float range
+        raise SceneError(path, f"must be finite, got {value!r}") from None
     if not math.isfinite(value):
         raise SceneError(path, f"must be finite, got {value!r}")
-    return value
+    return value + 0.0  # -0.0 → 0.0
 
 
 def finite(path: str, value: Any) -> float:
@@ -78,17 +102,20 @@ def one_of(*allowed: str) -> Check:
     return check
 
 
-def integer_at_least(lowest: int) -> Check:
-    """An integer ≥ ``lowest`` (floats with integral values are accepted)."""
+def integer_at_least(lowest: int, highest: int = TOML_INT_MAX) -> Check:
+    """An integer in ``[lowest, highest]`` (floats with integral values are accepted)."""
+    allowed = f"an integer ≥ {lowest}" if highest == TOML_INT_MAX else (
+        f"an integer between {lowest} and {highest}")
 
     def check(path: str, value: Any) -> int:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or (
                 isinstance(value, float) and not value.is_integer()):
-            raise SceneError(path, f"must be an integer ≥ {lowest}, got {value!r}")
-        if int(value) < lowest:
-            raise SceneError(path, f"must be an integer ≥ {lowest}, got {value!r}")
+            raise SceneError(path, f"must be {allowed}, got {value!r}")
+        if not lowest <= value <= highest:
+            raise SceneError(path, f"must be {allowed}, got {value!r}")
         return int(value)
 
+    check.__doc__ = allowed
     return check
 
 
@@ -100,8 +127,8 @@ def boolean(path: str, value: Any) -> bool:
 
 
 def string(path: str, value: Any) -> str:
-    """A non-empty string."""
-    if not isinstance(value, str) or not value:
+    """A non-empty string (no NUL characters: it names a file)."""
+    if not isinstance(value, str) or not value or "\0" in value:
         raise SceneError(path, f"must be a non-empty string, got {value!r}")
     return value
 
@@ -137,8 +164,21 @@ def optional(check: Check) -> Check:
     return wrapped
 
 
+def _default(f: dataclasses.Field[Any]) -> Any:
+    if f.default is not dataclasses.MISSING:
+        return f.default
+    if f.default_factory is not dataclasses.MISSING:
+        return f.default_factory()
+    return None
+
+
 def section_from_dict(cls: type[T], table: Any, prefix: str) -> T:
-    """Validate ``table`` against the fields of dataclass ``cls``; errors name ``prefix.key``."""
+    """Validate ``table`` against the fields of dataclass ``cls``; errors name ``prefix.key``.
+
+    Unknown keys are refused with the closest allowed key (a typo) and the list of allowed ones;
+    ``None`` (a Python caller's "omitted") is accepted only for keys whose default is ``None``;
+    each value goes through its key's ``check``, whose message gets the key's unit appended.
+    """
     if table is None:
         table = {}
     if not isinstance(table, dict):
@@ -146,12 +186,26 @@ def section_from_dict(cls: type[T], table: Any, prefix: str) -> T:
     fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
     unknown = [k for k in table if k not in fields]
     if unknown:
-        raise SceneError(f"{prefix}.{unknown[0]}",
-                         f"unknown key; allowed keys of [{prefix}]: {', '.join(fields)}")
+        raise unknown_key(f"{prefix}.{unknown[0]}", unknown[0], list(fields),
+                          f"key of [{prefix}]")
     values: dict[str, Any] = {}
     for name, value in table.items():
-        check = fields[name].metadata.get("check")
-        values[name] = check(f"{prefix}.{name}", value) if check and value is not None else value
+        f = fields[name]
+        path = f"{prefix}.{name}"
+        if value is None:
+            if _default(f) is not None:
+                raise SceneError(path, f"must not be empty; omit it for the default "
+                                 f"{_default(f)!r}")
+            values[name] = None
+            continue
+        check = f.metadata.get("check")
+        try:
+            values[name] = check(path, value) if check else value
+        except SceneError as exc:
+            unit = f.metadata.get("unit", "") if f.metadata.get("unit_in_errors", True) else ""
+            if unit and exc.key.startswith(path) and "(in " not in exc.detail:
+                raise SceneError(exc.key, f"{exc.detail} (in {unit})") from None
+            raise
     return cls(**values)
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SceneError
-from .fields import section_from_dict, section_to_dict
+from .fields import section_from_dict, section_to_dict, suggest, unknown_key
 from .sections import (SECTIONS, Geometry, Heterogeneity, Initial, Material, Numerics, Output,
                        Ram, Walls)
 
@@ -36,6 +36,11 @@ class Scene:
 
     def __post_init__(self) -> None:
         from ..energy import Energy, from_dict
+
+        for name, cls in SECTIONS.items():
+            if not isinstance(getattr(self, name), cls):
+                raise SceneError(name, f"must be a {cls.__name__} section, got "
+                                 f"{type(getattr(self, name)).__name__}")
 
         if not isinstance(self.material.energy, Energy):
             object.__setattr__(self, "material", dataclasses.replace(
@@ -72,10 +77,10 @@ class Scene:
     def from_dict(cls, table: dict[str, Any]) -> Scene:
         """Build and validate a scene from nested tables (as read from TOML)."""
         if not isinstance(table, dict):
-            raise SceneError("", f"a scene must be a table of sections, got {type(table).__name__}")
+            raise SceneError("scene", f"must be a table of sections, got {type(table).__name__}")
         unknown = [k for k in table if k not in SECTIONS]
         if unknown:
-            raise SceneError(unknown[0], f"unknown section; allowed: {', '.join(SECTIONS)}")
+            raise unknown_key(str(unknown[0]), unknown[0], list(SECTIONS), "section")
         return cls(**{name: section_from_dict(sec, table.get(name), name)
                       for name, sec in SECTIONS.items()})
 
@@ -87,9 +92,13 @@ class Scene:
             with path.open("rb") as fh:
                 table = tomllib.load(fh)
         except FileNotFoundError:
-            raise SceneError("", f"scene file not found: {path}") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise SceneError("", f"{path}: not valid TOML: {exc}") from None
+            raise SceneError("scene", f"file not found: {path}") from None
+        except IsADirectoryError:
+            raise SceneError("scene", f"{path} is a directory, not a scene file") from None
+        except PermissionError:
+            raise SceneError("scene", f"{path}: permission denied") from None
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise SceneError("scene", f"{path}: not valid TOML: {exc}") from None
         return cls.from_dict(table)
 
     # -- serialisation ----------------------------------------------------------------------
@@ -123,7 +132,8 @@ class Scene:
         for dotted, value in values.items():
             parts = dotted.split(".")
             if len(parts) < 2 or parts[0] not in SECTIONS:
-                raise SceneError(dotted, f"must be section.key with a section among {', '.join(SECTIONS)}")
+                raise SceneError(dotted, f"must be section.key with a section among "
+                                 f"{', '.join(SECTIONS)}{suggest(parts[0], list(SECTIONS))}")
             node = table.setdefault(parts[0], {})
             for part in parts[1:-1]:
                 node = node.setdefault(part, {})

@@ -28,7 +28,11 @@ def _energy(path: str, value: Any) -> Any:
 
 def _pressure(path: str, value: Any) -> Any:
     if isinstance(value, (list, tuple)):
-        return table_of_pairs("pressure")(path, value)
+        rows = table_of_pairs("pressure")(path, value)
+        for i, (_, p) in enumerate(rows):
+            if p < 0:
+                raise SceneError(f"{path}[{i}][1]", f"pressures must be ≥ 0 (compression), got {p!r}")
+        return rows
     return non_negative(path, value)
 
 
@@ -40,7 +44,7 @@ class Geometry:
                     "(a gmsh file)", check=one_of("column", "cell", "die", "mesh"))
     height: float = key(0.2, "height of the aggregate before compaction (reference length L)", "m",
                         positive)
-    elements: int = key(400, "elements along the height", check=integer_at_least(2))
+    elements: int = key(400, "elements along the height", check=integer_at_least(2, 10_000_000))
     diameter: float | None = key(None, "diameter of a round column or die (wall friction: P/A = 4/D)",
                                  "m", optional(positive))
     width: float | None = key(None, "width of a rectangular column or of the cell", "m",
@@ -50,7 +54,8 @@ class Geometry:
     mesh: str | None = key(None, "gmsh .msh file (kind = mesh) with physical groups ram, bottom, "
                            "walls", check=optional(string))
     lateral_elements: int | None = key(None, "elements across the width/radius (2D); default "
-                                       "from the aspect ratio", check=optional(integer_at_least(1)))
+                                       "from the aspect ratio",
+                                       check=optional(integer_at_least(1, 100_000)))
 
 
 @dataclass(frozen=True)
@@ -59,7 +64,7 @@ class Material:
 
     energy: Any = key({"model": "ring_buckling"}, "stored energy φ(λ): a table {model = ..., "
                       "parameters} (ring_buckling, two_parabola, quartic, tabulated, sum, scaled) "
-                      "or an Energy object", "Pa", _energy)
+                      "or an Energy object", "Pa", _energy, unit_in_errors=False)
     density: float = key(950.0, "density ρ0 of the poured (open) aggregate", "kg/m³", positive)
     viscosity: float = key(200.0, "viscosity η of rearrangement (s = φ' + η λ_t − κ λ_XX)", "Pa·s",
                            positive)
@@ -175,6 +180,9 @@ class Numerics:
                                     check=positive)
     checkpoint_every: int = key(0, "write a checkpoint every N steps (0: only at the end and on "
                                 "interruption)", check=integer_at_least(0))
+    checkpoint_interval: float | None = key(None, "also write a checkpoint every this many "
+                                            "seconds of wall-clock time (none: not by time)", "s",
+                                            optional(positive))
 
 
 @dataclass(frozen=True)

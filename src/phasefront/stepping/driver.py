@@ -8,6 +8,15 @@ the scheme; at most ×2): long steps
 while nothing transforms, short ones while a front crosses nodes or a nucleus forms. Steps end
 exactly on ram breakpoints and output times. Failure never raises: the run stops with a
 ``stop_reason`` and everything accepted so far is kept.
+
+Guards (nothing non-finite is ever accepted): a step whose new state holds a NaN or ±inf in any
+array or scalar, or whose solver raised a numerical exception (:data:`NUMERICAL_ERRORS`), is
+treated as a failed Newton step (``reason = "nan"`` or the exception's name) and cut. Any other
+exception is a bug: the trackers are still finished (history, frames and checkpoint written,
+``stop_reason = "error: ..."``) before it propagates.
+
+Everything that decides the next step lives in :class:`DriverState` (including whether the last
+attempt was rejected), so a run resumed from a checkpoint of it takes exactly the same steps.
 """
 
 from __future__ import annotations
@@ -20,9 +29,14 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .model import Model, State
+from ..errors import EnergyDomainError
+from .model import Model, State, StepOutcome
 
-__all__ = ["StepControls", "DriverState", "Tracker", "drive"]
+__all__ = ["StepControls", "DriverState", "Tracker", "drive", "NUMERICAL_ERRORS", "state_is_finite"]
+
+#: Exceptions from ``model.step`` that mean "this step failed numerically", not "bug".
+NUMERICAL_ERRORS: tuple[type[BaseException], ...] = (ArithmeticError, np.linalg.LinAlgError,
+                                                     EnergyDomainError)
 
 
 @dataclass(frozen=True)
@@ -49,6 +63,29 @@ class DriverState:
     newton_iterations: int = 0
     output_index: int = 0
     events: list[dict[str, Any]] = field(default_factory=list)
+    just_rejected: bool = False
+
+
+def state_is_finite(state: State) -> bool:
+    """Whether every float/array entry of ``state`` is finite (no NaN, no ±inf)."""
+    for value in state.values():
+        if isinstance(value, (bool, str)) or value is None:
+            continue
+        arr = np.asarray(value)
+        if arr.dtype.kind in "fc" and not np.all(np.isfinite(arr)):
+            return False
+    return True
+
+
+def _attempt(model: Model, state: State, t_new: float, dt: float, control: Any) -> StepOutcome:
+    """``model.step`` with the guards of the module docstring."""
+    try:
+        outcome = model.step(state, t_new, dt, control)
+    except NUMERICAL_ERRORS as exc:
+        return StepOutcome(None, False, 0, type(exc).__name__, float("nan"))
+    if outcome.converged and (outcome.state is None or not state_is_finite(outcome.state)):
+        return StepOutcome(None, False, outcome.iterations, "nan", outcome.residual)
+    return outcome
 
 
 class Tracker(Protocol):
@@ -61,13 +98,34 @@ class Tracker(Protocol):
     def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None: ...
 
 
-def _row(model: Model, ds: DriverState, err: float, iterations: int) -> dict[str, float]:
-    st = ds.state
+def _row_of(model: Model, st: State, err: float, iterations: int) -> dict[str, float]:
+    """The history row of state ``st`` (time, dt, the model's diagnostics, step statistics)."""
     row = {"time": float(st["t"]), "dt": float(st.get("dt", 0.0))}
-    row.update(model.diagnostics(st))
+    row.update({k: float(v) for k, v in model.diagnostics(st).items()})
     row["newton_iterations"] = float(iterations)
     row["error_estimate"] = float(err)
     return row
+
+
+def _row(model: Model, ds: DriverState, err: float, iterations: int) -> dict[str, float]:
+    """The history row of the driver's current state."""
+    return _row_of(model, ds.state, err, iterations)
+
+
+def _cut(ds: DriverState, outcome: StepOutcome, t: float, dt: float,
+         controls: StepControls) -> str:
+    """Record a failed attempt and cut Δt by 4; the stop reason once Δt falls below dt_min."""
+    ds.failures += 1
+    why = outcome.reason or "newton"
+    if ds.failures <= 200:  # keep the record bounded
+        ds.events.append({"kind": "step_cut", "time": t, "dt": dt, "reason": why,
+                          "iterations": outcome.iterations, "residual": float(outcome.residual)})
+    ds.dt_next = 0.25 * dt
+    ds.just_rejected = True
+    if ds.dt_next < controls.dt_min:
+        return (f"step failed: {why} at t = {t:.6g} s (Δt = {dt:.3g} s, residual "
+                f"{outcome.residual:.3g})")
+    return ""
 
 
 def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
@@ -85,7 +143,29 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
     outs = np.asarray(output_times, float)
     row = _row(model, ds, 0.0, 0)
     reason = ""
-    just_rejected = False
+    try:
+        reason, row = _loop(model, control_at, end_time, stops, outs, controls, trackers, ds,
+                            should_stop, prof, row)
+    except BaseException as exc:
+        # A bug or an interrupt we could not defer: keep what was computed, then re-raise.
+        reason = f"error: {type(exc).__name__}: {exc}"
+        for tr in trackers:
+            try:
+                tr.on_finish(ds, row, reason)
+            except Exception:  # noqa: BLE001 - the original exception matters more
+                pass
+        raise
+    for tr in trackers:
+        tr.on_finish(ds, row, reason)
+    return ds, reason
+
+
+def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, stops: np.ndarray,
+          outs: np.ndarray, controls: StepControls, trackers: Sequence[Tracker], ds: DriverState,
+          should_stop: Callable[[], bool], prof: dict[str, float],
+          row: dict[str, float]) -> tuple[str, dict[str, float]]:
+    """The loop body of :func:`drive`; returns the stop reason and the last history row."""
+    reason = ""
     while True:
         t = float(ds.state["t"])
         if t >= end_time * (1.0 - 1e-12):
@@ -107,20 +187,11 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
             dt = t_stop - t if t + dt >= t_stop - 1e-9 * dt else 0.5 * (t_stop - t)
         t_new = t_stop if dt == t_stop - t else t + dt
         tic = _time.perf_counter()
-        outcome = model.step(ds.state, t_new, t_new - t, control_at(t_new))
+        outcome = _attempt(model, ds.state, t_new, t_new - t, control_at(t_new))
         prof["step"] = prof.get("step", 0.0) + _time.perf_counter() - tic
         if not outcome.converged or outcome.state is None:
-            ds.failures += 1
-            if ds.failures <= 200:  # keep the record bounded
-                ds.events.append({"kind": "step_cut", "time": t, "dt": dt,
-                                  "reason": outcome.reason or "newton",
-                                  "iterations": outcome.iterations,
-                                  "residual": float(outcome.residual)})
-            ds.dt_next = 0.25 * dt
-            just_rejected = True
-            if ds.dt_next < controls.dt_min:
-                reason = (f"step failed: {outcome.reason or 'newton'} at t = {t:.6g} s "
-                          f"(Δt = {dt:.3g} s, residual {outcome.residual:.3g})")
+            reason = _cut(ds, outcome, t, dt, controls)
+            if reason:
                 break
             continue
         err = model.error_estimate(outcome.state, ds.state, ds.older)
@@ -128,26 +199,38 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
             err = math.inf
         if err > controls.rtol and dt > controls.dt_min:
             ds.rejected += 1
-            just_rejected = True
+            ds.just_rejected = True
             ds.dt_next = dt * max(0.2, 0.9 * (controls.rtol / err) ** (1.0 / (1.0 + getattr(
                 model, "order", 1))))
+            continue
+        tic = _time.perf_counter()
+        try:
+            new_row = _row_of(model, outcome.state, err, outcome.iterations)
+        except NUMERICAL_ERRORS:
+            new_row = {"time": math.nan}
+        prof["diagnostics"] = prof.get("diagnostics", 0.0) + _time.perf_counter() - tic
+        if not all(math.isfinite(v) for v in new_row.values()):
+            # A state whose diagnostics are not finite is not accepted (NaN never reaches the
+            # outputs); handled like a Newton failure.
+            reason = _cut(ds, StepOutcome(None, False, outcome.iterations, "nan",
+                                          outcome.residual), t, dt, controls)
+            if reason:
+                break
             continue
         ds.older, ds.state = ds.state, outcome.state
         ds.step += 1
         ds.newton_iterations += outcome.iterations
         expo = 1.0 / (1.0 + getattr(model, "order", 1))
         grow = 2.0 if err == 0.0 else min(2.0, max(0.2, 0.9 * (controls.rtol / err) ** expo))
-        if outcome.iterations > 10 or just_rejected:  # no growth right after trouble
+        if outcome.iterations > 10 or ds.just_rejected:  # no growth right after trouble
             grow = min(grow, 1.0)
-        just_rejected = False
+        ds.just_rejected = False
         proposed = min(ds.dt_next, controls.dt_max, limit)
         if dt >= 0.999 * proposed:
             ds.dt_next = dt * grow
         elif grow < 1.0:  # a step clipped to an output time or breakpoint: never grow from it
             ds.dt_next = min(proposed, dt * grow)
-        tic = _time.perf_counter()
-        row = _row(model, ds, err, outcome.iterations)
-        prof["diagnostics"] = prof.get("diagnostics", 0.0) + _time.perf_counter() - tic
+        row = new_row
         tic = _time.perf_counter()
         for tr in trackers:
             tr.on_step(ds, row)
@@ -156,6 +239,4 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
                 tr.on_output(ds, row)
             ds.output_index += 1
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
-    for tr in trackers:
-        tr.on_finish(ds, row, reason)
-    return ds, reason
+    return reason, row

@@ -3,6 +3,16 @@
 Each tracker has ``on_step`` (every accepted step), ``on_output`` (at output times) and
 ``on_finish``. A scene pays only for what it uses: the VTK tracker exists only with
 ``output.vtk``, files only with ``output.directory``.
+
+History values: every quantity a model computes is finite (the driver refuses a step whose row
+is not, see :mod:`phasefront.stepping.driver`). A history column that the model does not provide
+at all (not applicable to it, e.g. a 2D model without one of the 1D diagnostics) is written as
+``nan`` in ``history.csv`` and held as NaN in ``Result.history``: NaN means "not applicable",
+never "failed".
+
+Resume: :func:`checkpoint_payload` / :func:`restore_payload` hold everything the loop needs to
+take exactly the steps an uninterrupted run takes, and :class:`CheckpointTracker` stores with it
+the history rows and the in-memory snapshots so far.
 """
 
 from __future__ import annotations
@@ -19,7 +29,8 @@ from .driver import DriverState
 from .model import Model
 
 __all__ = ["HistoryTracker", "SnapshotTracker", "VtkTracker", "EventTracker", "ProgressTracker",
-           "CheckpointTracker", "checkpoint_payload", "restore_payload"]
+           "CheckpointTracker", "checkpoint_payload", "restore_payload", "snapshots_payload",
+           "restore_snapshots"]
 
 
 class HistoryTracker:
@@ -108,15 +119,18 @@ class SnapshotTracker:
 
 
 class VtkTracker:
-    """A ``.vtu`` per output time and the ``.pvd`` collection (written by :mod:`phasefront.io`)."""
+    """A ``.vtu`` per output time and the ``.pvd`` collection (written by :mod:`phasefront.io`).
+
+    ``resume_after`` (s): continue an existing collection, dropping its frames at or after this
+    time (they are recomputed, or were taken at an interruption and are not output times).
+    """
 
     def __init__(self, model: Model, directory: Path, resume_after: float | None = None) -> None:
         from ..io.pvd import PvdWriter
 
         self.model = model
         if resume_after is not None and (directory / "frames.pvd").exists():
-            self.writer = PvdWriter.resume(directory, "frames", after_time=resume_after * (1 + 1e-12)
-                                           + 1e-300)
+            self.writer = PvdWriter.resume(directory, "frames", after_time=resume_after)
         else:
             self.writer = PvdWriter(directory, "frames")
 
@@ -137,11 +151,15 @@ class VtkTracker:
 
 
 class EventTracker:
-    """Logs nucleation (the number of H domains grows) and annihilation events."""
+    """Logs nucleation (the number of H domains grows) and annihilation events.
 
-    def __init__(self, log: Any = None) -> None:
+    ``domains`` is the number of H domains of the last row seen (pass the last history row's
+    ``h_domains`` when resuming, so a nucleation right after the restart is not missed).
+    """
+
+    def __init__(self, log: Any = None, domains: float | None = None) -> None:
         self.log = log
-        self._domains: float | None = None
+        self._domains: float | None = domains
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
         n = row.get("h_domains")
@@ -198,7 +216,8 @@ def checkpoint_payload(ds: DriverState) -> tuple[dict[str, Any], dict[str, Any]]
         arrays.update({f"older/{k}": v for k, v in ds.older.items()})
     meta = {"dt_next": ds.dt_next, "step": ds.step, "rejected": ds.rejected,
             "failures": ds.failures, "newton_iterations": ds.newton_iterations,
-            "output_index": ds.output_index, "events": ds.events, "has_older": ds.older is not None}
+            "output_index": ds.output_index, "events": ds.events, "has_older": ds.older is not None,
+            "just_rejected": ds.just_rejected}
     return arrays, meta
 
 
@@ -215,18 +234,62 @@ def restore_payload(arrays: dict[str, Any], meta: dict[str, Any]) -> DriverState
                        dt_next=float(meta["dt_next"]), step=int(meta["step"]),
                        rejected=int(meta["rejected"]), failures=int(meta["failures"]),
                        newton_iterations=int(meta["newton_iterations"]),
-                       output_index=int(meta["output_index"]), events=list(meta["events"]))
+                       output_index=int(meta["output_index"]), events=list(meta["events"]),
+                       just_rejected=bool(meta.get("just_rejected", False)))
+
+
+def snapshots_payload(snapshots: list[Snapshot]) -> tuple[dict[str, np.ndarray], list[float]]:
+    """Flatten snapshots into arrays ``snap/<k>/<field>`` and their times (s)."""
+    arrays = {f"snap/{k}/{name}": np.asarray(v) for k, sn in enumerate(snapshots)
+              for name, v in sn.fields.items()}
+    return arrays, [float(sn.time) for sn in snapshots]
+
+
+def restore_snapshots(arrays: dict[str, Any], times: list[float]) -> list[Snapshot]:
+    """Inverse of :func:`snapshots_payload`; removes the ``snap/…`` entries from ``arrays``."""
+    out = []
+    for k, t in enumerate(times):
+        prefix = f"snap/{k}/"
+        fields = {key[len(prefix):]: arrays.pop(key) for key in list(arrays) if key.startswith(prefix)}
+        out.append(Snapshot(float(t), fields))
+    return out
 
 
 class CheckpointTracker:
-    """Writes ``checkpoint.npz`` every ``every`` steps (0: only at the end) and at the finish,
-    together with the history rows so far, so ``resume`` continues exactly."""
+    """Writes ``checkpoint.npz`` every ``every`` steps and/or every ``every_s`` seconds of wall
+    time (0: neither) and at the finish, together with the history rows and snapshots so far, so
+    ``resume`` continues exactly.
 
-    def __init__(self, path: Path, every: int, history: HistoryTracker, scene_toml: str) -> None:
+    The file is written atomically: a checkpoint on disk is always complete. At a finish with
+    ``reason`` starting ``"error:"`` (an exception escaped the loop, possibly between two
+    updates of the driver state) nothing is written, so the last good checkpoint survives.
+
+    Parameters
+    ----------
+    path
+        The ``checkpoint.npz`` file.
+    every
+        Steps between checkpoints (0: not by steps).
+    history
+        The history tracker whose rows are stored.
+    scene_toml
+        The scene's TOML text (a resume refuses a checkpoint of a different scene).
+    snapshots
+        The snapshot tracker whose snapshots are stored (optional).
+    every_s
+        Wall-clock seconds between checkpoints (0: not by time).
+    """
+
+    def __init__(self, path: Path, every: int, history: HistoryTracker, scene_toml: str,
+                 snapshots: SnapshotTracker | None = None, every_s: float = 0.0) -> None:
         self.path = path
         self.every = every
+        self.every_s = every_s
         self.history = history
+        self.snapshots = snapshots
         self.scene_toml = scene_toml
+        self._last = _time.monotonic()
+        self.written = 0
 
     def save(self, ds: DriverState) -> None:
         from ..io.checkpoint import save_checkpoint
@@ -234,17 +297,24 @@ class CheckpointTracker:
         arrays, meta = checkpoint_payload(ds)
         cols = list(self.history.rows[0]) if self.history.rows else []
         arrays["history"] = np.array([[r.get(c, np.nan) for c in cols] for r in self.history.rows],
-                                     dtype=float)
+                                     dtype=float).reshape(len(self.history.rows), len(cols))
         meta["history_columns"] = cols
         meta["scene"] = self.scene_toml
+        snaps, times = snapshots_payload(self.snapshots.snapshots if self.snapshots else [])
+        arrays.update(snaps)
+        meta["snapshot_times"] = times
         save_checkpoint(self.path, arrays, meta)
+        self._last = _time.monotonic()
+        self.written += 1
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
-        if self.every and ds.step % self.every == 0:
+        if (self.every and ds.step % self.every == 0) or (
+                self.every_s and _time.monotonic() - self._last >= self.every_s):
             self.save(ds)
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
     def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
-        self.save(ds)
+        if not reason.startswith("error:"):
+            self.save(ds)

@@ -1,0 +1,102 @@
+"""Checks of a scene against its energy's Maxwell data, run by :func:`phasefront.run` before the
+model is built (they need the energy's transformation, so they cannot live in the key checks).
+
+:func:`validate_physics` raises :class:`~phasefront.errors.SceneError` naming the key to change:
+
+- ``material.energy``: convex (no transformation), or not defined over the stretches the run
+  will reach: ``[min(λ_H, λ̄_end) − m, λ_top]`` with ``λ̄_end = 1 − d_end/L`` the mean stretch at
+  the end of the ram's travel, the margin ``m = 0.1 (λ_L − λ_H)`` (the H branch is compressed a
+  little beyond ``λ_H`` behind a moving front) and ``λ_top = 1`` for a relaxed start (``λ_L``
+  for a Maxwell start);
+- ``ram.stroke`` (or ``ram.history``): a travel ``d ≥ L (1 − lam_min)`` would need a mean stretch
+  at or below the lower end ``lam_min`` of the energy's domain;
+- ``ram.stroke``: with a Maxwell start, a stroke that ends before the initial displacement;
+- ``geometry.mesh``: the file is missing, unreadable, or lacks the physical groups.
+
+A prescribed ram *pressure* above what the energy's domain can carry is not refused here: the run
+reports it as a numerical failure (``Result.stop_reason``) and keeps what it computed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import NoTransformation, SceneError
+from .scene import Scene
+
+__all__ = ["validate_physics", "required_stretch_range"]
+
+
+def _maxwell(scene: Scene):  # type: ignore[no-untyped-def]
+    from ..common_tangent import maxwell
+
+    try:
+        return maxwell(scene.material.energy)
+    except NoTransformation as exc:
+        raise SceneError("material.energy", f"is convex over its domain: no L→H transformation "
+                         f"to simulate ({exc}); use a nonconvex φ") from None
+    except (ValueError, ArithmeticError) as exc:
+        raise SceneError("material.energy", f"its Maxwell construction failed: {exc}") from None
+
+
+def _travel(scene: Scene, mx) -> tuple[float, str]:  # type: ignore[no-untyped-def]
+    """Largest ram displacement of the run (m) and the key that sets it."""
+    L, ram = scene.geometry.height, scene.ram
+    if ram.mode == "history" and ram.history is not None:
+        return max(r[1] for r in ram.history), "ram.history"
+    if ram.mode == "velocity":
+        if ram.stroke is not None:
+            return float(ram.stroke), "ram.stroke"
+        # the models' default: transform the whole column plus 5 % of the jump
+        return L * (1.0 - mx.lam_H) + 0.05 * L * (mx.lam_L - mx.lam_H), "ram.stroke"
+    return L * (1.0 - mx.lam_H), "ram.pressure"
+
+
+def required_stretch_range(scene: Scene) -> tuple[float, float]:
+    """Stretches ``(lo, hi)`` the run will reach (see the module docstring)."""
+    mx = _maxwell(scene)
+    d_end, _ = _travel(scene, mx)
+    lam_end = 1.0 - d_end / scene.geometry.height
+    margin = 0.1 * (mx.lam_L - mx.lam_H)
+    top = 1.0 if scene.initial.state == "relaxed" else float(mx.lam_L)
+    return min(float(mx.lam_H), lam_end) - margin, top
+
+
+def validate_physics(scene: Scene) -> None:
+    """Raise :class:`SceneError` if the scene cannot give a meaningful run (module docstring)."""
+    g = scene.geometry
+    if g.kind == "mesh" and g.mesh is not None:
+        path = Path(g.mesh)
+        if not path.is_file():
+            raise SceneError("geometry.mesh", f"mesh file not found: {path} (relative paths are "
+                             f"taken from the working directory {Path.cwd()})")
+        from ..plane.mesh import read_gmsh
+
+        try:
+            read_gmsh(path)
+        except Exception as exc:  # noqa: BLE001 - meshio raises its own ReadError and others
+            raise SceneError("geometry.mesh", f"cannot use {path}: {exc}") from None
+    energy = scene.material.energy
+    lo_dom, hi_dom = (float(v) for v in energy.domain)
+    mx = _maxwell(scene)
+    L = g.height
+    d_end, what = _travel(scene, mx)
+    if what != "ram.pressure" and d_end >= L * (1.0 - lo_dom):
+        raise SceneError(what, f"a ram travel of {d_end:.6g} m needs a mean stretch "
+                         f"1 − d/L = {1.0 - d_end / L:.6g}, at or below the lower end "
+                         f"lam_min = {lo_dom:.6g} of the energy's domain; allowed: "
+                         f"d < L (1 − lam_min) = {L * (1.0 - lo_dom):.6g} m")
+    if scene.initial.state == "maxwell" and scene.ram.mode == "velocity" and \
+            scene.ram.stroke is not None:
+        d0 = L * (1.0 - float(mx.lam_L)) + scene.initial.seed * float(mx.lam_L - mx.lam_H)
+        if scene.ram.stroke <= d0:
+            raise SceneError("ram.stroke", f"a Maxwell start is already compacted by about "
+                             f"{d0:.4g} m; the stroke must be longer, got {scene.ram.stroke}")
+    lo, hi = required_stretch_range(scene)
+    if lo < lo_dom or hi > hi_dom:
+        raise SceneError("material.energy", f"is defined for stretches [{lo_dom:.6g}, "
+                         f"{hi_dom:.6g}] but this run reaches [{lo:.6g}, {hi:.6g}] (λ_H = "
+                         f"{mx.lam_H:.6g} minus a margin 0.1 (λ_L − λ_H), up to "
+                         f"{'λ = 1 (relaxed start)' if scene.initial.state == 'relaxed' else 'λ_L'}"
+                         f"); extend the energy's range to cover it"
+                         f"{' or shorten ' + what if what != 'ram.pressure' else ''}")
