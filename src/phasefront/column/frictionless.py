@@ -29,7 +29,8 @@ Array = NDArray[np.float64]
 
 def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Array,
                             lam_s: Array | None, guess: Array, P_guess: float, dt: float, control: Control, p_scale: float,
-                            tol: float, max_iter: int, domain: tuple[float, float]) -> NewtonResult:
+                            tol: float, max_iter: int, domain: tuple[float, float],
+                            lower: Array | float = 0.0) -> NewtonResult:
     """Newton solve of one backward-Euler step; ``z = [λ_0 … λ_N, P]``.
 
     Residuals are scaled by ``m_i p_scale`` (stress rows) and by ``h`` (the constraint) so
@@ -46,7 +47,7 @@ def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Arra
     def evaluate(z: Array) -> tuple[Array, tuple[Array, Array, float]]:
         lam = z[:n]
         P = z[n] if displacement else control.value
-        s, ds = law.stress(lam, lam_n, lam_s, dt)
+        s, ds = law.stress(lam, lam_n, lam_s, dt, lower)
         R = m * (s + P) + kappa * grid.laplacian(lam)
         r = np.empty(n + 1)
         r[:n] = R / (m * p_scale)
@@ -81,7 +82,7 @@ def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Arra
         """Incremental potential Π (J/m²); the ram term ``P Σ m λ`` under pressure control, the
         constraint (kept exactly by every step after the first projection) otherwise."""
         lam = z[:n]
-        pi = float(np.dot(m, law.potential(lam, lam_n, lam_s, dt))) + kappa * grid.gradient_energy(lam)
+        pi = float(np.dot(m, law.potential(lam, lam_n, lam_s, dt, lower))) + kappa * grid.gradient_energy(lam)
         return pi if displacement else pi + control.value * float(np.dot(m, lam))
 
     def slope(z: Array, data: tuple[Array, Array, float], dz: Array) -> float:

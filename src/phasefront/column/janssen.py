@@ -54,6 +54,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: 
     m = grid.weights
     lam_n, u_w = state_n["lam"], state_n["u_w"]
     lam_s = state_n.get("lam_s")
+    lower = state_n.get("lower", 0.0)
     kdiag = kappa * grid.stiffness_diagonal
     displacement = control.kind == "displacement"
     lo, hi = domain
@@ -78,7 +79,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: 
 
     def evaluate(z: Array) -> tuple[Array, tuple]:
         lam, p, u = unpack(z)
-        s, ds = law.stress(lam, lam_n, lam_s, dt)
+        s, ds = law.stress(lam, lam_n, lam_s, dt, lower)
         sg, dsg = wall_sign(u, u_w, slip)
         g = lam * p * sg
         F = np.empty(size)

@@ -204,6 +204,14 @@ class ColumnModel:
         # Δt* = Δt (1+ω)/(1+2ω) ≥ Δt/2 for BDF2 with ω ≤ 2: allow Δt up to 1.5 Δt*.
         return dt_eff * (1.5 if self.order == 2 else 1.0)
 
+    def resistance_lower(self, lam_n: Array) -> Array | float:
+        """Lower bound ``b = −χ(λ_n)`` of the friction resistance (see :mod:`.local`)."""
+        if self.p_f == 0.0 or self.mx is None:
+            return 0.0
+        from .local import rearrangement_window
+
+        return -rearrangement_window(lam_n, self.mx.lam_H, self.mx.lam_L)
+
     def newton_tolerance(self, dt_eff: float) -> float:
         """``numerics.newton_tol``, raised to the round-off floor of the scaled residual.
 
@@ -226,15 +234,16 @@ class ColumnModel:
             guess_lam = lam_n + (dt / state["dt"]) * (lam_n - state["lam_prev"])
         if not np.all((guess_lam > self.domain[0]) & (guess_lam < self.domain[1])):
             guess_lam = lam_n
+        lower = self.resistance_lower(lam_n)
         if self.c == 0.0:
             lam_s = state.get("lam_s")
             res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess_lam,
                                           state["P"], dt_eff, control, self.p_scale, tol, max_it,
-                                          self.domain)
+                                          self.domain, lower)
             if not res.converged and guess_lam is not lam_n:
                 res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, lam_n,
                                               state["P"], dt_eff, control, self.p_scale, tol,
-                                              max_it, self.domain)
+                                              max_it, self.domain, lower)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam = res.z[: g.nodes]
@@ -246,7 +255,8 @@ class ColumnModel:
             d_guess = control.value if control.kind == "displacement" else state["d"]
             guess = {"lam": guess_lam, "p": state["p"],
                      "u": d_guess + g.cumulative(guess_lam - 1.0)}
-            hist = {"lam": lam_star, "u_w": state["u_w"], "lam_s": state.get("lam_s")}
+            hist = {"lam": lam_star, "u_w": state["u_w"], "lam_s": state.get("lam_s"),
+                    "lower": lower}
             res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
                                      dt_eff, control, self.p_scale, tol, max_it, self.domain)
             if not res.converged and guess_lam is not lam_n:
@@ -268,7 +278,8 @@ class ColumnModel:
         lam_star, u_star, dt_eff = self.history_point(state, dt)
         visc = g.integral(self.eta * (lam - lam_star) / dt_eff * (lam - lam_n))
         lam_s = state.get("lam_s")
-        resist = g.integral(self.law.resistance(lam, lam_s) * (lam_n - lam))
+        lower = self.resistance_lower(lam_n)
+        resist = g.integral(self.law.resistance(lam, lam_s, lower) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
             from .janssen import wall_sign
@@ -285,7 +296,7 @@ class ColumnModel:
             "stored_energy0": state["stored_energy0"],
         }
         if lam_s is not None:
-            new["lam_s"] = self.law.slider_update(lam, lam_s)
+            new["lam_s"] = self.law.slider_update(lam, lam_s, lower)
         if "u_w" in state:
             from .janssen import wall_sign
 

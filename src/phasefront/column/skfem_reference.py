@@ -64,7 +64,7 @@ class SkfemColumn:
 
     def quadrature_values(self, nodal: Array) -> Array:
         """Interpolate nodal values to the quadrature points."""
-        return self.basis.interpolate(nodal).value
+        return np.asarray(self.basis.interpolate(nodal))
 
     def assemble(self, lam: Array, sigma: Array, dsigma: Array, P: float,
                  kappa: float) -> tuple[Array, sp.csr_matrix]:
@@ -95,6 +95,8 @@ class SkfemColumnModel(ColumnModel):
         lam_s = state.get("lam_s")
         lam_nq = fe.quadrature_values(lam_star)
         lam_sq = fe.quadrature_values(lam_s) if lam_s is not None else None
+        low = self.resistance_lower(lam_n)
+        lower = fe.quadrature_values(low) if isinstance(low, np.ndarray) else low
         displacement = control.kind == "displacement"
         m = fe.m
         lo, hi = self.domain
@@ -103,7 +105,7 @@ class SkfemColumnModel(ColumnModel):
         def evaluate(z: Array) -> tuple[Array, tuple]:
             lam = z[:n]
             P = z[n] if displacement else control.value
-            s, ds = law.stress(fe.quadrature_values(lam), lam_nq, lam_sq, dt_eff)
+            s, ds = law.stress(fe.quadrature_values(lam), lam_nq, lam_sq, dt_eff, lower)
             R, A = fe.assemble(lam, s, ds, P, self.kappa)
             G = float(m @ (1.0 - lam) - control.value) if displacement else 0.0
             r = np.empty(n + 1)

@@ -1,7 +1,8 @@
 """Ram protocols: the prescribed ram displacement or pressure as a function of time.
 
 - :class:`RamVelocity`: ``d(t) = v t`` up to the stroke, then the run ends.
-- :class:`RamHistory`: piecewise-linear ``d(t)`` from ``[[t, d], ...]`` (unloading where d falls).
+- :class:`RamHistory`: piecewise-linear ``d(t)`` from ``[[t, d], ...]`` relative to the initial
+  state (unloading where d falls).
 - :class:`RamPressure`: constant ``p`` or piecewise-linear ``p(t)`` from ``[[t, p], ...]``.
 
 Each gives :meth:`control` at a time (a :class:`~phasefront.stepping.model.Control`), the run's
@@ -41,10 +42,12 @@ class RamVelocity:
 
 @dataclass(frozen=True)
 class RamHistory:
-    """Piecewise-linear ram displacement ``d(t)`` through ``times`` (s) and ``values`` (m)."""
+    """Piecewise-linear ram displacement ``d(t) = d0 + table(t)`` through ``times`` (s) and
+    ``values`` (m, relative to the initial state, whose own displacement from λ = 1 is ``d0``)."""
 
     times: tuple[float, ...]
     values: tuple[float, ...]
+    d0: float = 0.0
 
     @property
     def end_time(self) -> float:
@@ -55,7 +58,8 @@ class RamHistory:
         return tuple(self.times[1:])
 
     def control(self, t: float) -> Control:
-        return Control("displacement", *_interp(t, self.times, self.values))
+        d, rate = _interp(t, self.times, self.values)
+        return Control("displacement", self.d0 + d, rate)
 
 
 @dataclass(frozen=True)
@@ -108,7 +112,7 @@ def ram_from_scene(ram: object, default_stroke: float, d0: float = 0.0) -> RamPr
         return RamVelocity(float(v), float(stroke), float(d0))
     if mode == "history":
         rows = ram.history  # type: ignore[attr-defined]
-        return RamHistory(tuple(r[0] for r in rows), tuple(r[1] for r in rows))
+        return RamHistory(tuple(r[0] for r in rows), tuple(r[1] for r in rows), float(d0))
     p = ram.pressure  # type: ignore[attr-defined]
     if isinstance(p, list):
         return RamPressure(tuple(r[0] for r in p), tuple(r[1] for r in p))
