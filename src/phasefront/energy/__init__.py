@@ -87,7 +87,7 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
     the result passes :func:`check_energy`.
     """
     from ..errors import SceneError
-    from ..scenes.fields import unknown_key
+    from ..scenes.fields import key_name, unknown_key
 
     if not isinstance(table, dict):
         raise SceneError(key, f"must be a table with a 'model' key, got {type(table).__name__}")
@@ -102,7 +102,8 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
     if name == "sum":
         terms = params.pop("terms", None)
         if params:
-            raise unknown_key(f"{key}.{next(iter(params))}", next(iter(params)), ["model", "terms"],
+            raise unknown_key(f"{key}.{key_name(next(iter(params)))}", next(iter(params)),
+                              ["model", "terms"],
                               "key of a sum")
         if not isinstance(terms, list) or not terms:
             raise SceneError(f"{key}.terms", "a sum takes 'terms', a non-empty list of energy tables")
@@ -111,7 +112,7 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
     if name == "scaled":
         extra = sorted(set(params) - {"factor", "energy"}, key=str)
         if extra:
-            raise unknown_key(f"{key}.{extra[0]}", extra[0], ["model", "factor", "energy"],
+            raise unknown_key(f"{key}.{key_name(extra[0])}", extra[0], ["model", "factor", "energy"],
                               "key of a scaled energy")
         for required in ("factor", "energy"):
             if required not in params:
@@ -131,7 +132,7 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
     accepted = [p for p in inspect.signature(cls).parameters]
     unknown = sorted(set(params) - set(accepted), key=str)
     if unknown:
-        raise unknown_key(f"{key}.{unknown[0]}", unknown[0], accepted,
+        raise unknown_key(f"{key}.{key_name(unknown[0])}", unknown[0], accepted,
                           f"parameter of model {name!r}")
     for pname, par in inspect.signature(cls).parameters.items():
         if par.default is inspect.Parameter.empty and pname not in params:

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import json
 import math
+import re
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
@@ -17,7 +19,7 @@ from ..errors import SceneError
 
 __all__ = ["key", "section_from_dict", "section_to_dict", "Check", "positive", "non_negative",
            "one_of", "integer_at_least", "table_of_pairs", "fraction", "finite", "suggest",
-           "unknown_key"]
+           "unknown_key", "key_name"]
 
 #: Largest integer a TOML file can hold (64-bit signed).
 TOML_INT_MAX = 2**63 - 1
@@ -37,6 +39,15 @@ def key(default: Any, doc: str, unit: str = "", check: Check | None = None,
     if isinstance(default, (list, dict)):
         return dataclasses.field(default_factory=lambda: default.copy(), metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
+
+
+def key_name(name: Any) -> str:
+    """``name`` as it appears in a dotted key: bare if it is a plain TOML bare key, else quoted
+    and escaped as TOML writes it (``"my key"``), so a message never holds a raw newline."""
+    text = str(name)
+    if re.fullmatch(r"[A-Za-z0-9_-]+", text):
+        return text
+    return json.dumps(text, ensure_ascii=True)
 
 
 def suggest(name: Any, allowed: Sequence[str]) -> str:
@@ -186,7 +197,7 @@ def section_from_dict(cls: type[T], table: Any, prefix: str) -> T:
     fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
     unknown = [k for k in table if k not in fields]
     if unknown:
-        raise unknown_key(f"{prefix}.{unknown[0]}", unknown[0], list(fields),
+        raise unknown_key(f"{prefix}.{key_name(unknown[0])}", unknown[0], list(fields),
                           f"key of [{prefix}]")
     values: dict[str, Any] = {}
     for name, value in table.items():

@@ -74,6 +74,9 @@ def validate_physics(scene: Scene) -> None:
 
         try:
             read_gmsh(path)
+        except SystemExit:  # meshio exits (!) on a file it cannot read in any format
+            raise SceneError("geometry.mesh", f"cannot use {path}: not a mesh file meshio can "
+                             "read (a gmsh .msh is expected)") from None
         except Exception as exc:  # noqa: BLE001 - meshio raises its own ReadError and others
             raise SceneError("geometry.mesh", f"cannot use {path}: {exc}") from None
     energy = scene.material.energy

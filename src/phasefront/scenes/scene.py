@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import SceneError
-from .fields import section_from_dict, section_to_dict, suggest, unknown_key
+from .fields import key_name, section_from_dict, section_to_dict, suggest, unknown_key
 from .sections import (SECTIONS, Geometry, Heterogeneity, Initial, Material, Numerics, Output,
                        Ram, Walls)
 
@@ -80,7 +80,7 @@ class Scene:
             raise SceneError("scene", f"must be a table of sections, got {type(table).__name__}")
         unknown = [k for k in table if k not in SECTIONS]
         if unknown:
-            raise unknown_key(str(unknown[0]), unknown[0], list(SECTIONS), "section")
+            raise unknown_key(key_name(unknown[0]), unknown[0], list(SECTIONS), "section")
         return cls(**{name: section_from_dict(sec, table.get(name), name)
                       for name, sec in SECTIONS.items()})
 
