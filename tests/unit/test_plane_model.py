@@ -14,6 +14,9 @@ from phasefront.plane.march import march
 from phasefront.scenes import Scene
 from phasefront.stepping.model import Control
 
+# These tiny meshes do not resolve the interface; the warning is tested on its own below.
+pytestmark = pytest.mark.filterwarnings("ignore:geometry.elements:UserWarning")
+
 
 def _scene(kind: str, **walls: object) -> Scene:
     geom: dict[str, object] = {"kind": kind, "height": 0.02, "elements": 4, "lateral_elements": 3}
@@ -23,7 +26,7 @@ def _scene(kind: str, **walls: object) -> Scene:
         geom.update(diameter=0.03)
     return Scene.from_dict({"geometry": geom, "walls": dict(walls),
                             "material": {"energy": {"model": "ring_buckling"},
-                                         "shear_modulus": 2e4}})
+                                         "shear_modulus": 1e3}})
 
 
 def test_import_does_not_load_meshio() -> None:

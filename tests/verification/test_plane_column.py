@@ -43,7 +43,8 @@ def scene(kind: str = "cell", ny: int = 80, nx: int = 2, G: float = 0.0, **extra
     table: dict[str, object] = {
         "geometry": geom,
         "material": {"energy": QUARTIC, "viscosity": ETA, "capillarity": KAPPA, "shear_modulus": G},
-        "initial": {"state": "maxwell", "seed": SEED}, "ram": {"velocity": V}}
+        "initial": {"state": "maxwell", "seed": SEED}, "ram": {"velocity": V},
+        "numerics": {"scheme": "euler"}}  # the 1D references are backward Euler
     for k, v in extra.items():
         table[k] = v
     return Scene.from_dict(table)

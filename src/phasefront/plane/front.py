@@ -5,7 +5,8 @@ linear interpolation (unstructured meshes), the front is the first level crossin
 ``θ = (λ_L + λ_H)/2`` met from the ram face downward (``θ`` the micromorphic stretch, a
 smooth nodal version of ``J``). Its depth is measured in the **current** configuration:
 ``(H + u_y(ram)) − (Y_f + u_y(Y_f))``; 0 where the material at the ram is not H, the current
-column length where the whole line is H.
+column length where the whole line is H. :func:`front_positions` also returns the reference
+depth ``H − Y_f``.
 """
 
 from __future__ import annotations
@@ -15,34 +16,48 @@ from numpy.typing import NDArray
 
 from .mesh import PlaneMesh
 
-__all__ = ["front_depths", "line_front"]
+__all__ = ["front_depths", "front_positions", "line_front"]
 
 FloatArray = NDArray[np.float64]
 
 
 def line_front(y: FloatArray, uy: FloatArray, theta: FloatArray, threshold: float) -> float:
     """Current depth of the front on one line (``y`` increasing, ram at ``y[-1]``), m."""
+    return line_front_both(y, uy, theta, threshold)[0]
+
+
+def line_front_both(y: FloatArray, uy: FloatArray, theta: FloatArray,
+                    threshold: float) -> tuple[float, float]:
+    """``(current depth, reference depth)`` of the front on one line, m."""
     top = y[-1] + uy[-1]
     h = theta < threshold
     if not h[-1]:
-        return 0.0
+        return 0.0, 0.0
     above = np.flatnonzero(~h)
     if above.size == 0:
-        return float(top - (y[0] + uy[0]))
+        return float(top - (y[0] + uy[0])), float(y[-1] - y[0])
     j = int(above[-1])  # last L node below the H layer; j + 1 is H
     t0, t1 = theta[j], theta[j + 1]
     s = (t0 - threshold) / (t0 - t1)
     yf = y[j] + s * (y[j + 1] - y[j])
     uf = uy[j] + s * (uy[j + 1] - uy[j])
-    return float(top - (yf + uf))
+    return float(top - (yf + uf)), float(y[-1] - yf)
 
 
 def front_depths(mesh: PlaneMesh, u: FloatArray, theta: FloatArray, threshold: float) -> FloatArray:
-    """Depth of the front along each vertical line (see module docstring), m."""
+    """Current depth of the front along each vertical line (see module docstring), m."""
+    return front_positions(mesh, u, theta, threshold)[0]
+
+
+def front_positions(mesh: PlaneMesh, u: FloatArray, theta: FloatArray,
+                    threshold: float) -> tuple[FloatArray, FloatArray]:
+    """Current and reference depths of the front along each vertical line, m (arrays of the
+    same length: one per node line of a structured mesh, sampled lines otherwise)."""
     if mesh.grid is not None:
         g = mesh.grid
         y = mesh.points[g[0], 1]
-        return np.array([line_front(y, u[col, 1], theta[col], threshold) for col in g])
+        both = np.array([line_front_both(y, u[col, 1], theta[col], threshold) for col in g])
+        return both[:, 0], both[:, 1]
     from scipy.interpolate import LinearNDInterpolator
 
     n_lines = max(4, int(np.sqrt(mesh.n_nodes)))
@@ -55,5 +70,6 @@ def front_depths(mesh: PlaneMesh, u: FloatArray, theta: FloatArray, threshold: f
     for i in range(n_lines):
         ok = np.isfinite(vals[i, :, 0])
         if ok.sum() >= 2:
-            out.append(line_front(ys[ok], vals[i, ok, 0], vals[i, ok, 1], threshold))
-    return np.asarray(out) if out else np.zeros(1)
+            out.append(line_front_both(ys[ok], vals[i, ok, 0], vals[i, ok, 1], threshold))
+    arr = np.asarray(out) if out else np.zeros((1, 2))
+    return arr[:, 0], arr[:, 1]

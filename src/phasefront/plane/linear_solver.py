@@ -1,129 +1,162 @@
 """Sparse direct solvers for the Newton systems of the 2D models.
 
-The tangent is non-symmetric with friction and indefinite at a front, so a direct LU is used.
-:class:`SparseLU` wraps SuperLU (``scipy.sparse.linalg.splu``) with a chosen column ordering;
-:class:`ReusedLU` keeps the factors and uses them as a GMRES preconditioner for later
-systems, refactorising only when GMRES fails (the default); when scikit-umfpack is installed,
-:class:`Umfpack` factorises with UMFPACK reusing the symbolic analysis. Measured here
-(``benchmarks/bench_plane.py``, 2 cores): SuperLU with ``MMD_AT_PLUS_A`` took 11–17 s at 50×50
-on this (θ-coupled, indefinite) matrix against 0.14 s with ``COLAMD``; at 100×100 COLAMD
-factorises in 1.6 s, at 200×200 in 11 s.
+Contract: ``factorize(K)`` (CSR, fixed sparsity pattern across calls) then any number of
+``solve(b)`` with those factors — the model's modified Newton reuses one factorisation for
+several iterations and steps while the residual contracts (:meth:`PlaneModel.step`).
+
+- :class:`Pardiso` (default when ``pypardiso`` is installed): MKL PARDISO, nested-dissection
+  ordering; the symbolic analysis (phase 11) is done once per pattern and only the numeric
+  factorisation (phase 22) is repeated. ``symmetric=True`` (frictionless tangents are
+  symmetric) factorises the upper triangle as real symmetric indefinite (Bunch–Kaufman).
+- :class:`SparseLU`: SuperLU (``scipy.sparse.linalg.splu``) with a column ordering, the
+  fallback without MKL.
+
+Measured here on the default-cell tangent (``benchmarks/bench_plane.py``, 2 cores, shared):
+
+=========  =======  ===================  ===============================  ============
+mesh       dofs     SuperLU COLAMD       PARDISO analysis / numeric       solve
+=========  =======  ===================  ===============================  ============
+50×50       7 803   0.14 s               0.04 / 0.02 s (symmetric)        0.014 s
+100×100    30 603   1.6 s                0.18 / 0.13 s (symm.), 0.24 s    0.05 s
+200×200   121 203   10.8 s               0.76 / 0.83 s (symm.), 1.4 s     0.22 s
+=========  =======  ===================  ===============================  ============
+
+SuperLU with ``MMD_AT_PLUS_A`` (or a geometric nested dissection + ``NATURAL``) was worse
+than COLAMD on this (θ-coupled, indefinite) matrix; GMRES preconditioned by stale SuperLU
+factors never met its tolerance — reusing factors inside an inexact (modified) Newton
+iteration works instead.
 """
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-__all__ = ["LinearSolver", "SparseLU", "ReusedLU", "Umfpack", "make_solver"]
+__all__ = ["LinearSolver", "SparseLU", "Pardiso", "make_solver"]
 
 FloatArray = NDArray[np.float64]
 
 
 class LinearSolver(Protocol):
-    """Solve ``K x = b`` for a CSR matrix of fixed sparsity pattern."""
+    """Factorise ``K`` once, then solve ``K x = b`` for several right-hand sides."""
 
     name: str
+    factorisations: int
 
-    def solve(self, K: sp.csr_matrix, b: FloatArray) -> FloatArray:
-        """The solution ``x``."""
+    def factorize(self, K: sp.csr_matrix) -> None:
+        """Factorise ``K`` (CSR with sorted indices and a full diagonal)."""
+        ...
+
+    def solve(self, b: FloatArray) -> FloatArray:
+        """``x`` with the last factors."""
         ...
 
 
 class SparseLU:
-    """SuperLU with a column ordering (``"MMD_AT_PLUS_A"``, ``"COLAMD"``, …)."""
+    """SuperLU with a column ordering (``"COLAMD"``, ``"MMD_AT_PLUS_A"``, …)."""
 
-    def __init__(self, permc_spec: str = "COLAMD", symmetric_mode: bool = False) -> None:
+    def __init__(self, permc_spec: str = "COLAMD") -> None:
         self.permc_spec = permc_spec
-        self.symmetric_mode = symmetric_mode
-        self.name = f"splu/{permc_spec}" + ("/symmetric" if symmetric_mode else "")
-
-    def solve(self, K: sp.csr_matrix, b: FloatArray) -> FloatArray:
-        lu = spla.splu(K.tocsc(), permc_spec=self.permc_spec,
-                       options={"SymmetricMode": self.symmetric_mode})
-        return np.asarray(lu.solve(b))
-
-
-class ReusedLU:
-    """LU factors reused across Newton iterations and steps as a GMRES preconditioner.
-
-    ``solve`` first tries right-preconditioned GMRES with the last factorisation (relative
-    residual ``rtol``, at most ``maxiter`` iterations); when that fails it refactorises
-    (SuperLU, ``permc_spec``) and solves directly. The tangent changes slowly between Newton
-    iterations and steps, so most solves cost a few triangular solves instead of a factorisation.
-    """
-
-    def __init__(self, permc_spec: str = "COLAMD", rtol: float = 1e-10, maxiter: int = 25) -> None:
-        self.permc_spec = permc_spec
-        self.rtol = rtol
-        self.maxiter = maxiter
-        self.name = f"reused-lu/{permc_spec}"
-        self._lu: spla.SuperLU | None = None
+        self.name = f"splu/{permc_spec}"
         self.factorisations = 0
-        self.reuses = 0
+        self._lu: spla.SuperLU | None = None
 
-    def _factor(self, K: sp.csr_matrix) -> None:
+    def factorize(self, K: sp.csr_matrix) -> None:
         self._lu = spla.splu(K.tocsc(), permc_spec=self.permc_spec)
         self.factorisations += 1
 
-    def solve(self, K: sp.csr_matrix, b: FloatArray) -> FloatArray:
-        if self._lu is not None and self._lu.shape == K.shape:
-            lu = self._lu
-            M = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=np.float64)
-            x, info = spla.gmres(K, b, M=M, rtol=self.rtol, atol=0.0, restart=self.maxiter,
-                                 maxiter=1)
-            if info == 0 and np.all(np.isfinite(x)):
-                self.reuses += 1
-                return np.asarray(x)
-        self._factor(K)
-        assert self._lu is not None
+    def solve(self, b: FloatArray) -> FloatArray:
+        if self._lu is None:
+            raise RuntimeError("solve before factorize")
         return np.asarray(self._lu.solve(b))
 
 
-class Umfpack:
-    """UMFPACK via scikit-umfpack, reusing the symbolic factorisation."""
+class Pardiso:
+    """MKL PARDISO through ``pypardiso``, reusing the symbolic analysis of a fixed pattern.
 
-    name = "umfpack"
+    Parameters
+    ----------
+    symmetric
+        Factorise as real symmetric indefinite (``mtype = −2``, upper triangle only; about
+        half the work and memory). Only valid for symmetric ``K``.
+    """
 
-    def __init__(self) -> None:
-        import scikits.umfpack as um  # noqa: F401  (raises ImportError when missing)
+    def __init__(self, symmetric: bool = False) -> None:
+        import pypardiso  # raises ImportError when missing
 
-        self._ctx = None
-        self._pattern: tuple[int, int] | None = None
+        self.symmetric = symmetric
+        self._ps: Any = pypardiso.PyPardisoSolver(mtype=-2 if symmetric else 11)
+        self._ps.set_iparm(12, 0)  # CSR, no transpose
+        self.name = "pardiso/" + ("symmetric" if symmetric else "general")
+        self.factorisations = 0
+        self._pattern: tuple[int, int, int] | None = None
+        self._upper: NDArray[np.bool_] | None = None
+        self._upper_key: tuple[int, int, int] | None = None
+        self._upper_ptr = np.zeros(0, np.int32)
+        self._upper_idx = np.zeros(0, np.int32)
+        self._A: sp.csr_matrix | None = None
 
-    def solve(self, K: sp.csr_matrix, b: FloatArray) -> FloatArray:
-        import scikits.umfpack as um
+    def _matrix(self, K: sp.csr_matrix) -> sp.csr_matrix:
+        if not self.symmetric:
+            return K
+        key = (K.shape[0], K.nnz, id(K.indices))
+        if self._upper is None or self._upper_key != key:
+            rows = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))
+            self._upper = K.indices >= rows
+            self._upper_ptr = np.concatenate([[0], np.cumsum(np.bincount(
+                rows[self._upper], minlength=K.shape[0]))]).astype(np.int32)
+            self._upper_idx = K.indices[self._upper].astype(np.int32)
+            self._upper_key = key
+        return sp.csr_matrix((K.data[self._upper], self._upper_idx, self._upper_ptr),
+                             shape=K.shape)
 
-        A = K.tocsc()
-        A.sort_indices()
-        A.indptr = A.indptr.astype(np.int64)
-        A.indices = A.indices.astype(np.int64)
-        key = (A.shape[0], A.nnz)
-        if self._ctx is None or self._pattern != key:
-            self._ctx = um.UmfpackContext("dl")
-            self._ctx.symbolic(A)
+    def factorize(self, K: sp.csr_matrix) -> None:
+        A = self._matrix(K)
+        key = (A.shape[0], A.nnz, hash(A.indices[:: max(1, A.nnz // 1000)].tobytes()))
+        zero = np.zeros((A.shape[0], 1))
+        if self._pattern != key:
+            self._ps.set_phase(11)
+            self._ps._call_pardiso(A, zero)
             self._pattern = key
-        self._ctx.numeric(A)
-        return np.asarray(self._ctx.solve(um.UMFPACK_A, A, b, autoTranspose=True))
+        self._ps.set_phase(22)
+        self._ps._call_pardiso(A, zero)
+        self._A = A
+        self.factorisations += 1
+
+    def solve(self, b: FloatArray) -> FloatArray:
+        if self._A is None:
+            raise RuntimeError("solve before factorize")
+        self._ps.set_phase(33)
+        x = self._ps._call_pardiso(self._A, np.asfortranarray(b.reshape(-1, 1)))
+        return np.asarray(x).ravel()
 
 
-def make_solver(name: str = "auto") -> LinearSolver:
-    """``"auto"`` (UMFPACK if installed, else :class:`ReusedLU`), ``"umfpack"``, ``"reused"``,
-    or ``"splu"``/``"splu:<ordering>"``."""
-    if name in ("auto", "umfpack"):
+#: Below this many unknowns ``"auto"`` uses SuperLU: PARDISO's per-call overhead (threads,
+#: iterative refinement, index conversion, ~5 ms) dominates small systems.
+PARDISO_MIN_DOFS = 5000
+
+
+def make_solver(name: str = "auto", symmetric: bool = False, ndof: int | None = None
+                ) -> LinearSolver:
+    """``"auto"`` (PARDISO if ``pypardiso`` imports and ``ndof ≥ PARDISO_MIN_DOFS``, else
+    SuperLU/COLAMD), ``"pardiso"``, ``"splu"`` or ``"splu:<ordering>"``. ``symmetric`` lets
+    PARDISO use the symmetric indefinite factorisation (the caller guarantees a symmetric
+    tangent)."""
+    if name == "auto" and ndof is not None and ndof < PARDISO_MIN_DOFS:
+        return SparseLU()
+    if name in ("auto", "pardiso"):
         try:
-            return Umfpack()
-        except ImportError:
-            if name == "umfpack":
+            return Pardiso(symmetric)
+        except (ImportError, OSError):
+            if name == "pardiso":
                 raise
-    if name == "auto" or name == "reused":
-        return ReusedLU()
+        return SparseLU()
     if name == "splu":
         return SparseLU()
     if name.startswith("splu:"):
         return SparseLU(name.split(":", 1)[1])
-    raise ValueError(f"unknown linear solver {name!r}; use auto, umfpack, splu or splu:<ordering>")
+    raise ValueError(f"unknown linear solver {name!r}; use auto, pardiso, splu or splu:<ordering>")

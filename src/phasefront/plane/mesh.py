@@ -79,6 +79,13 @@ class PlaneMesh:
         return float(np.sqrt((edges**2).sum(-1)).min())
 
     @property
+    def h_max(self) -> float:
+        """Largest element edge length, m (the resolution of a front in any direction)."""
+        p = self.points[self.cells]
+        edges = p - np.roll(p, -1, axis=1)
+        return float(np.sqrt((edges**2).sum(-1)).max())
+
+    @property
     def h_vertical(self) -> float:
         """Largest vertical extent of an element, m (the resolution of a front along y)."""
         y = self.points[self.cells, 1]

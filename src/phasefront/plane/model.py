@@ -20,6 +20,13 @@ relative correction ``ℓ_θ²/δ²`` with ``ℓ_θ = √(κ/H_θ)``; for the qu
 width δ of the gradient model is reproduced (verified against a gradient 1D reference in
 ``tests/verification/test_plane_column.py``).
 
+Time integration: ``numerics.scheme`` ``bdf2`` (variable-step BDF2 of the viscous rate
+``J_t ≈ (J − J*)/Δt*``, :meth:`PlaneModel.history_point`, as the column) or ``euler``; the
+friction directions use the step's slip ``u − u_n`` (rate-independent). Newton is a modified
+Newton: the tangent is factorised (PARDISO, :mod:`.linear_solver`) only when reusing the last
+factors — across iterations *and* steps — fails to contract the residual by
+:attr:`PlaneModel.contraction`; a fresh tangent gets a backtracking line search.
+
 Boundary conditions: bottom ``u_y = 0`` (``stick``: also ``u_x = 0``); ram ``u_y = −d``
 (displacement control) or a uniform dead-load traction ``−p e_y`` per reference area (pressure
 control), ``stick`` fixing ``u_x``; side / die walls ``u·n = 0`` (walls must be vertical); the
@@ -30,6 +37,7 @@ cross-section (J/m², comparable with the 1D column).
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -40,11 +48,11 @@ from numpy.typing import NDArray
 from ..stepping.model import Control, Frame, State, StepOutcome
 from .forms import Material2D, point_response
 from .friction import dsgn, sgn, vector_sgn
-from .front import front_depths
+from .front import front_depths, front_positions
 from .kinematics import ElementGeometry, element_geometry
 from .linear_solver import LinearSolver, make_solver
 from .mesh import PlaneMesh, read_gmsh, structured_mesh
-from .phases import MaxwellData, maxwell_data, uniaxial_energy
+from .phases import MaxwellData, critical_shear_modulus, maxwell_data, uniaxial_energy
 
 __all__ = ["PlaneModel", "build_plane_model", "StepProfile"]
 
@@ -60,6 +68,9 @@ class StepProfile:
     solve: float = 0.0
     assemblies: int = 0
     solves: int = 0
+    factorisations: int = 0
+    factor_time: float = 0.0
+    reuses_rejected: int = 0
     newton_failures: list[tuple[float, str]] = field(default_factory=list)
 
 
@@ -80,6 +91,9 @@ class PlaneModel:
         Use this mesh instead of the one the scene describes.
     """
 
+    #: Modified Newton: reused factors must cut the residual norm at least by this factor.
+    contraction: float = 0.3
+
     def __init__(self, scene: Any, *, penalty_factor: float = 32.0,
                  linear_solver: str = "auto", mesh: PlaneMesh | None = None) -> None:
         g, mat, walls = scene.geometry, scene.material, scene.walls
@@ -98,8 +112,11 @@ class PlaneModel:
             stored, p_f = energy, 0.0
         self.energy = energy
         self.stored = stored
-        self.maxwell: MaxwellData = maxwell_data(
-            uniaxial_energy(energy, mat.shear_modulus, self.axisymmetric))
+        self.uniaxial = uniaxial_energy(energy, mat.shear_modulus, self.axisymmetric)
+        self.maxwell: MaxwellData = maxwell_data(self.uniaxial)
+        nan = float("nan")
+        #: Maxwell data for :class:`phasefront.result.Result` (NaN without a transformation).
+        self.mx = self.maxwell if self.maxwell.lam_L is not None else MaxwellData(nan, nan, nan)
         self.penalty = float(penalty_factor) * self._nonconvexity(stored)
         H = float(g.height)
         v_ram = scene.ram.velocity if scene.ram.velocity is not None else scene.ram.DEFAULT_VELOCITY
@@ -124,7 +141,11 @@ class PlaneModel:
                 self.geo.xq.reshape(-1, 2), ell, het.seed).reshape(ne, nq)
         else:
             self.xi_shift = np.zeros((ne, nq))
-        self.solver: LinearSolver = make_solver(linear_solver)
+        symmetric = self.c_plate == 0.0 and self.mu_wall == 0.0
+        self.solver: LinearSolver = make_solver(linear_solver, symmetric=symmetric,
+                                                ndof=3 * self.mesh.n_nodes)
+        self._factored: str | None = None  # constraint kind of the current factors
+        self._stale = False  # the current factors failed to contract: refactorise
         self.profile = StepProfile()
         lo, hi = stored.domain
         self._domain = (lo, hi)
@@ -136,7 +157,54 @@ class PlaneModel:
         #: Interface width estimate δ = √(2κ/|min φ_s''|) (m), exact for the quartic at p_t.
         self.interface_width = float(np.sqrt(2 * self.mat.capillarity / max(
             self.penalty / penalty_factor, 1e-300)))
+        self.order = 2 if getattr(scene.numerics, "scheme", "euler") == "bdf2" else 1
+        self.slip = float(getattr(scene.numerics, "friction_slip", 1e-5)) * H
         self._setup_dofs()
+        self.warnings: list[str] = []
+        self._check_physics(stored)
+
+    def _warn(self, message: str) -> None:
+        self.warnings.append(message)
+        warnings.warn(message, stacklevel=4)
+
+    def _check_physics(self, stored: Any) -> None:
+        """Warn when the shear term makes a nonconvex φ convex in uniaxial strain (no
+        transformation possible), without capillarity, or when ``h > δ/4`` (physics.md §4)."""
+        mat = self.scene.material
+        G = float(mat.shear_modulus)
+        nonconvex_1d = self._nonconvexity_raw(stored) > 0
+        #: Interface width δ = [λ] √(κ/(2 max ΔW)) of the uniaxial energy (m); 0 if convex.
+        self.delta = 0.0
+        if self.maxwell.lam_L is None:
+            if nonconvex_1d and G > 0:
+                gc = critical_shear_modulus(stored, self.axisymmetric)
+                self._warn(f"material.shear_modulus = {G:.4g} Pa makes the uniaxial energy "
+                           f"φ + W_s convex: no transformation is possible (the stored energy alone "
+                           f"is nonconvex); use G well below {gc:.3g} Pa")
+            # a convex φ is a legitimate choice (Janssen compaction): no warning
+            return
+        if mat.capillarity == 0.0:
+            self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
+                       "pressure, not at the transformation pressure p_t (physics.md §4)")
+            return
+        from ..column.model import interface_width
+
+        self.delta = interface_width(self.uniaxial, self.maxwell, float(mat.capillarity))
+        h = self.mesh.h_max
+        if h > 0.25 * self.delta:
+            n_need = int(np.ceil(4 * self.mesh.height / self.delta))
+            self._warn(f"geometry.elements: the interface (width δ = {self.delta:.3g} m) is "
+                       f"under-resolved by h = {h:.3g} m > δ/4; fronts may be pinned or slowed "
+                       f"(physics.md §4) — use at least {n_need} elements along the height")
+
+    def default_stroke(self) -> float:
+        """Ram travel that transforms the whole height plus a margin (m); 10 % of the height
+        without a transformation."""
+        L = self.mesh.height
+        mx = self.maxwell
+        if mx.lam_L is None or mx.lam_H is None:
+            return 0.1 * L
+        return L * (1.0 - mx.lam_H) + 0.05 * L * (mx.lam_L - mx.lam_H)
 
     # -- construction ------------------------------------------------------------------------
     @staticmethod
@@ -150,6 +218,13 @@ class PlaneModel:
             return read_gmsh(g.mesh, axisymmetric=g.diameter is not None)
         nx = int(g.lateral_elements) if g.lateral_elements else max(1, round(ny * width / g.height))
         return structured_mesh(width, float(g.height), nx, ny, axisymmetric=g.kind == "die")
+
+    def _nonconvexity_raw(self, stored: Any) -> float:
+        lam = np.linspace(max(stored.domain[0], 0.5), min(stored.domain[1], 1.0), 2001)
+        with np.errstate(all="ignore"):
+            d2 = np.asarray(stored.d2phi(lam), dtype=float)
+        d2 = d2[np.isfinite(d2)]
+        return max(-float(d2.min()), 0.0) if d2.size else 0.0
 
     def _nonconvexity(self, stored: Any) -> float:
         lo, hi = stored.domain
@@ -236,6 +311,9 @@ class PlaneModel:
             yr_rows) else np.zeros(0, np.int64)
         self._wall_seg_owner = np.repeat(np.arange(len(xr_rows)), lens)
         self._fixed_cache: dict[str, tuple[IntArray, NDArray[np.bool_], NDArray[np.bool_]]] = {}
+        Bt = np.ascontiguousarray(geo.B.transpose(0, 1, 3, 2))
+        self._Bt = Bt  # (ne, nq, 2nn, nF)
+        self._Bflat = np.ascontiguousarray(geo.B.reshape(geo.B.shape[0], -1, geo.B.shape[-1]))
         self.force_scale = self.p_scale * float(self.node_weight.mean()) / m.h_vertical
         self.theta_scale = self.p_scale * float(self.node_weight.mean())
 
@@ -282,40 +360,37 @@ class PlaneModel:
 
         J = jacobian(Fq)[0]
         theta = self._theta_equilibrium(J)
-        state: State = {"t": 0.0, "u": u, "theta": theta, "J": J, "u_rate": np.zeros((n, 2)),
-                        "ram_displacement": float(-u[self.ram_nodes, 1] @ self.ram_weights / self.area),
+        d = float(-u[self.ram_nodes, 1] @ self.ram_weights / self.area)
+        state: State = {"t": 0.0, "dt": 0.0, "u": u, "theta": theta, "J": J,
+                        "u_rate": np.zeros((n, 2)), "d": d, "ram_displacement": d,
                         "ram_pressure": 0.0, "bottom_pressure": 0.0, "viscous_dissipation": 0.0,
                         "ram_work": 0.0, "friction_dissipation": 0.0, "plate_friction_work": 0.0,
-                        "wall_friction_work": 0.0, "iterations": 0}
+                        "wall_friction_work": 0.0, "resistance_dissipation": 0.0, "iterations": 0}
         if self.mat.p_f > 0:
             state["J_s"] = J + (self.mat.resistance_stretch if init.state == "maxwell" else 0.0)
         if init.state == "maxwell":
             r, _, aux = self._assemble(u, theta, J, u, 1.0, False, 1.0, None, state.get("J_s"))
             p = self._pressures(r, "displacement", None)
             state["ram_pressure"], state["bottom_pressure"] = p
+        state["stored_energy0"] = self._stored_energy(state)
         return state
 
-    def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
-        """One backward-Euler step to ``t = state["t"] + dt`` (see module docstring)."""
-        if dt <= 0:
-            raise ValueError(f"dt must be > 0, got {dt}")
-        kind = control.kind
-        if kind not in ("displacement", "pressure"):
-            raise ValueError(f"control.kind must be displacement or pressure, got {kind!r}")
-        fixed, free, entry_mask = self._constraints(kind)
-        u_n, th_n, J_n = state["u"], state["theta"], state["J"]
-        J_s = state.get("J_s")
-        speed = abs(control.rate) if control.rate else self.v_ref
-        num = self.scene.numerics
-        if hasattr(num, "friction_slip"):
-            # rate-independent: sgn_ε(u̇) with ε = s/Δt is sgn(Δu/s), s = numerics.friction_slip
-            eps_v = float(num.friction_slip) / dt
-        else:
-            eps_v = float(num.friction_velocity) * max(speed, 1e-300)
-        p_ram = float(control.value) if kind == "pressure" else None
-        # predictor: previous velocity, then an affine correction to meet the ram displacement
-        u = u_n + dt * state["u_rate"]
-        theta = th_n.copy()
+    def history_point(self, state: State, dt: float) -> tuple[FloatArray, float]:
+        """``(J*, Δt*)`` such that the scheme's rate is ``J_t ≈ (J − J*)/Δt*``.
+
+        Backward Euler: ``J* = J_n``, ``Δt* = Δt``. Variable-step BDF2 with ``ω = Δt/Δt_n``:
+        ``Δt* = Δt (1+ω)/(1+2ω)``, ``J* = [(1+ω)² J_n − ω² J_{n−1}]/(1+2ω)`` (as the column,
+        :meth:`phasefront.column.ColumnModel.history_point`); the first step is backward Euler.
+        """
+        if self.order == 1 or state.get("dt", 0.0) <= 0.0 or "J_prev" not in state:
+            return state["J"], dt
+        w = dt / state["dt"]
+        a, b = (1 + w) ** 2 / (1 + 2 * w), w * w / (1 + 2 * w)
+        return a * state["J"] - b * state["J_prev"], dt * (1 + w) / (1 + 2 * w)
+
+    def _predictor(self, state: State, dt: float, kind: str, control: Control) -> FloatArray:
+        """Previous velocity, then an affine correction meeting the ram displacement and BCs."""
+        u = state["u"] + dt * state["u_rate"]
         H = self.mesh.height
         y = self.mesh.points[:, 1]
         if kind == "displacement":
@@ -330,103 +405,207 @@ class PlaneModel:
             u[self.mesh.bottom, 0] = 0.0
         if self.scene.walls.ram == "stick":
             u[self.ram_nodes, 0] = 0.0
-        max_it = int(self.scene.numerics.max_newton)
-        tol = float(self.scene.numerics.newton_tol)
-        res = self._assemble(u, theta, J_n, u_n, dt, True, eps_v, p_ram, J_s)
+        return u
+
+    def _factorize(self, data: FloatArray, fixed: IntArray, entry_mask: NDArray[np.bool_],
+                   kind: str) -> None:
+        data = data.copy()
+        data[entry_mask] = 0.0
+        data[self._diag[fixed]] = 1.0
+        K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
+        t0 = time.perf_counter()
+        self.solver.factorize(K)
+        self.profile.factor_time += time.perf_counter() - t0
+        self.profile.factorisations += 1
+        self._factored = kind
+
+    def _solve(self, r: FloatArray, fixed: IntArray) -> FloatArray:
+        rhs = -r
+        rhs[fixed] = 0.0
+        t0 = time.perf_counter()
+        dx = self.solver.solve(rhs)
+        self.profile.solve += time.perf_counter() - t0
+        self.profile.solves += 1
+        return dx
+
+    def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
+        """One implicit step to ``t = state["t"] + dt`` (see module docstring).
+
+        Modified Newton: each iteration solves with the current factors; a reused
+        factorisation must reduce the scaled residual norm by :attr:`contraction` with the full
+        step, otherwise the tangent at the current iterate is assembled and factorised and the
+        iteration repeated with a backtracking line search (``‖r(x + α dx)‖ < (1 − 10⁻⁴α)‖r‖``).
+        """
+        if dt <= 0:
+            raise ValueError(f"dt must be > 0, got {dt}")
+        kind = control.kind
+        if kind not in ("displacement", "pressure"):
+            raise ValueError(f"control.kind must be displacement or pressure, got {kind!r}")
+        fixed, free, entry_mask = self._constraints(kind)
+        u_n, th_n = state["u"], state["theta"]
+        J_star, dt_eff = self.history_point(state, dt)
+        J_s = state.get("J_s")
+        num = self.scene.numerics
+        if hasattr(num, "friction_slip"):
+            # rate-independent: sgn_ε(u̇) with ε = s/Δt is sgn(Δu/s), s = friction_slip × H
+            eps_v = self.slip / dt
+        else:
+            speed = abs(control.rate) if control.rate else self.v_ref
+            eps_v = float(num.friction_velocity) * max(speed, 1e-300)
+        p_ram = float(control.value) if kind == "pressure" else None
+        u, theta = self._predictor(state, dt, kind, control), th_n.copy()
+        max_it = int(num.max_newton)
+        tol = float(num.newton_tol)
+
+        def assemble(uu: FloatArray, tt: FloatArray, tangent: bool) -> Any:
+            return self._assemble(uu, tt, J_star, u_n, dt, tangent, eps_v, p_ram, J_s, dt_eff)
+
+        res = assemble(u, theta, False)
         if res is None:
             return StepOutcome(None, False, 0, "domain")
-        r, data, aux = res
+        r, _, aux = res
         norm = self._norm(r, free)
         it = 0
         converged = norm <= tol
+        fresh = False
         while not converged and it < max_it:
             it += 1
-            data = data.copy()
-            data[entry_mask] = 0.0
-            data[self._diag[fixed]] = 1.0
-            K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.ndof, self.ndof))
-            rhs = -r
-            rhs[fixed] = 0.0
-            t0 = time.perf_counter()
-            try:
-                dx = self.solver.solve(K, rhs)
-            except RuntimeError:
-                self.profile.newton_failures.append((t, "singular"))
-                return StepOutcome(None, False, it, "newton", norm)
-            self.profile.solve += time.perf_counter() - t0
-            self.profile.solves += 1
+            if self._factored != kind or self._stale:
+                tan = assemble(u, theta, True)
+                if tan is None:
+                    return StepOutcome(None, False, it, "domain", norm)
+                try:
+                    self._factorize(tan[1], fixed, entry_mask, kind)
+                except Exception:  # singular or solver failure: cut the step
+                    self._factored = None
+                    self.profile.newton_failures.append((t, "singular"))
+                    return StepOutcome(None, False, it, "newton", norm)
+                fresh, self._stale = True, False
+            dx = self._solve(r, fixed)
             if not np.all(np.isfinite(dx)):
+                self._factored = None
                 return StepOutcome(None, False, it, "nan", norm)
             du = np.column_stack([dx[: self.n], dx[self.n: 2 * self.n]])
             dth = dx[2 * self.n:]
-            alpha, accepted = 1.0, False
-            for _ls in range(12):
-                ut, tht = u + alpha * du, theta + alpha * dth
-                trial = self._assemble(ut, tht, J_n, u_n, dt, alpha == 1.0, eps_v, p_ram, J_s)
-                if trial is not None:
-                    nt = self._norm(trial[0], free)
-                    if nt < (1 - 1e-4 * alpha) * norm or nt <= tol:
-                        accepted = True
-                        break
-                alpha *= 0.5
-            if not accepted:
-                self.profile.newton_failures.append((t, "line_search"))
-                return StepOutcome(None, False, it, "line_search", norm)
-            u, theta = ut, tht
-            r, data, aux = trial  # type: ignore[misc]
+            trial: Any = None
+            if not fresh:  # reused factors: accept only a clear contraction
+                trial = assemble(u + du, theta + dth, False)
+                nt = self._norm(trial[0], free) if trial is not None else np.inf
+                if nt <= self.contraction * norm or nt <= tol:
+                    u, theta = u + du, theta + dth
+                else:
+                    self._stale = True
+                    self.profile.reuses_rejected += 1
+                    continue
+            else:
+                alpha, accepted = 1.0, False
+                for _ls in range(12):
+                    ut, tht = u + alpha * du, theta + alpha * dth
+                    trial = assemble(ut, tht, False)
+                    if trial is not None:
+                        nt = self._norm(trial[0], free)
+                        if nt < (1 - 1e-4 * alpha) * norm or nt <= tol:
+                            accepted = True
+                            break
+                    alpha *= 0.5
+                if not accepted:
+                    self._stale = True
+                    self.profile.newton_failures.append((t, "line_search"))
+                    return StepOutcome(None, False, it, "line_search", norm)
+                u, theta = ut, tht
+                fresh = False  # the next iteration reuses these factors
+            r, _, aux = trial
             norm = nt
             converged = norm <= tol
-            if not converged and alpha < 1.0:
-                res = self._assemble(u, theta, J_n, u_n, dt, True, eps_v, p_ram, J_s)
-                if res is None:
-                    return StepOutcome(None, False, it, "domain", norm)
-                r, data, aux = res
         if not converged:
+            self._stale = True
             self.profile.newton_failures.append((t, "newton"))
             return StepOutcome(None, False, it, "newton", norm)
-        new = self._new_state(state, t, dt, u, theta, r, aux, kind, control)
+        new = self._new_state(state, t, dt, u, theta, r, aux, kind, control, J_star, dt_eff)
         new["iterations"] = it
         return StepOutcome(new, True, it, "", norm)
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
-        """``max |J − J_pred|`` over quadrature points, ``J_pred`` the linear extrapolation from
-        the two previous states (the change ``max |J − J_old|`` when only one exists)."""
-        if older is None:
-            return float(np.max(np.abs(new["J"] - old["J"])))
-        dt_old = old["t"] - older["t"]
-        if dt_old <= 0:
-            return float(np.max(np.abs(new["J"] - old["J"])))
-        ratio = (new["t"] - old["t"]) / dt_old
-        pred = old["J"] + ratio * (old["J"] - older["J"])
-        return float(0.5 * np.max(np.abs(new["J"] - pred)))
+        """Local time error of the step in ``J`` (max over quadrature points), Milne's device
+        as in the column: backward Euler ``Δt/(Δt + Δt_n) max |J − J_pred|`` with the linear
+        extrapolation of the last two states; BDF2 ``(2/11) max |J − J_pred|`` with the
+        quadratic extrapolation of the last three. 0 for the first step. Compatible with the
+        driver's step-size exponent ``1/(order + 1)``."""
+        if old.get("dt", 0.0) <= 0.0 or "J_prev" not in old:
+            return 0.0
+        t1, t0 = new["t"], old["t"]
+        tm = t0 - old["dt"]
+        if self.order == 2 and "J_prev2" in old and older is not None and older.get("dt", 0.0) > 0:
+            tmm = tm - older["dt"]
+            l0 = (t1 - tm) * (t1 - tmm) / ((t0 - tm) * (t0 - tmm))
+            lm = (t1 - t0) * (t1 - tmm) / ((tm - t0) * (tm - tmm))
+            lmm = (t1 - t0) * (t1 - tm) / ((tmm - t0) * (tmm - tm))
+            pred = l0 * old["J"] + lm * old["J_prev"] + lmm * old["J_prev2"]
+            return float(2.0 / 11.0 * np.max(np.abs(new["J"] - pred)))
+        dt, dt_old = new["dt"], old["dt"]
+        pred = old["J"] + (dt / dt_old) * (old["J"] - old["J_prev"])
+        return float(dt / (dt + dt_old) * np.max(np.abs(new["J"] - pred)))
+
+    def _stored_energy(self, state: State) -> float:
+        """``∫ [φ_s(J) − aξ(J − 1) + W_s + κ/2 |∇θ|² + H_θ/2 (θ − J)²] dV`` per unit reference
+        cross-section (J/m²)."""
+        geo = self.geo
+        Fq = geo.deformation_gradient(self._element_u(state["u"]))
+        th = state["theta"][self.mesh.cells]
+        tq = np.einsum("qa,ea->eq", geo.N, th)
+        resp = point_response(self._stored_only(), Fq, tq, state["J"], 1.0, self.xi_shift,
+                              want_tangent=False)
+        grad = np.einsum("eqai,ea->eqi", geo.dN, th)
+        total = (geo.w * (resp.energy + 0.5 * self.mat.capillarity * (grad**2).sum(-1))).sum()
+        return float(total) / self.area
 
     def diagnostics(self, state: State) -> dict[str, float]:
-        """History row: ram displacement (m), pressures (Pa), front position (m), α, and the
-        energy budget per unit reference cross-section (J/m²)."""
+        """History row (columns of :data:`phasefront.result.HISTORY_COLUMNS`): ram displacement
+        (m), pressures (Pa), front position (m, width-averaged current depth below the ram) and
+        its reference depth, α, the number of H domains (connected H elements), and the energy
+        budget per unit reference cross-section (J/m²): ``energy_residual = ram_work −
+        (stored − stored₀) − dissipation`` (viscous + wall/plate friction + resistance)."""
         J = state["J"]
         geo = self.geo
         thr = self.maxwell.threshold
-        vol = geo.w.sum()
-        alpha = float((geo.w * (J < thr)).sum() / vol) if thr is not None else 0.0
-        front = float(np.mean(self.front_depths(state))) if thr is not None else 0.0
-        Fq = geo.deformation_gradient(self._element_u(state["u"]))
-        tq = np.einsum("qa,ea->eq", geo.N, state["theta"][self.mesh.cells])
-        resp = point_response(self._stored_only(), Fq, tq, J, 1.0, self.xi_shift, want_tangent=False)
-        grad = np.einsum("eqai,ea->eqi", geo.dN, state["theta"][self.mesh.cells])
-        stored = float((geo.w * (resp.energy + 0.5 * self.mat.capillarity * (grad**2).sum(-1))).sum())
+        vol = float(geo.w.sum())
+        if thr is not None:
+            hq = J < thr
+            alpha = float((geo.w * hq).sum() / vol)
+            depths, ref = self._fronts(state)
+            front, front_ref = float(np.mean(depths)), float(np.mean(ref))
+            domains = float(self._h_domains(hq.mean(1) > 0.5))
+        else:
+            alpha = front = front_ref = domains = 0.0
+        stored = self._stored_energy(state)
+        wall = float(state["wall_friction_work"] + state["plate_friction_work"])
+        resist = float(state.get("resistance_dissipation", 0.0))
+        visc = float(state["viscous_dissipation"])
+        residual = (float(state["ram_work"]) - (stored - float(state.get("stored_energy0", stored)))
+                    - visc - wall - resist)
+        d = float(state["d"])
+        current = float((geo.w * J).sum())
         return {
-            "ram_displacement": float(state["ram_displacement"]),
+            "ram_displacement": d,
             "ram_pressure": float(state["ram_pressure"]),
             "bottom_pressure": float(state["bottom_pressure"]),
             "front_position": front,
+            "front_reference": front_ref,
             "alpha": alpha,
-            "stored_energy": stored / self.area,
-            "viscous_dissipation": float(state["viscous_dissipation"]),
+            "h_domains": domains,
+            "stored_energy": stored,
             "ram_work": float(state["ram_work"]),
+            "viscous_dissipation": visc,
+            "wall_dissipation": wall,
+            "resistance_dissipation": resist,
+            "energy_residual": residual,
+            "mass_error": abs(current - self.area * (self.mesh.height - d)) / vol,
+            "lam_min": float(J.min()),
+            "lam_max": float(J.max()),
             "friction_dissipation": float(state["friction_dissipation"]),
             "wall_friction_work": float(state["wall_friction_work"]),
             "plate_friction_work": float(state["plate_friction_work"]),
-            "mean_stretch": float((geo.w * J).sum() / vol),
+            "mean_stretch": current / vol,
             "newton_iterations": float(state.get("iterations", 0)),
         }
 
@@ -468,6 +647,27 @@ class PlaneModel:
         if thr is None:
             return np.zeros(1)
         return front_depths(self.mesh, state["u"], state["theta"], thr)
+
+    def _fronts(self, state: State) -> tuple[FloatArray, FloatArray]:
+        """Current and reference front depths along the vertical lines, m."""
+        thr = self.maxwell.threshold
+        assert thr is not None
+        return front_positions(self.mesh, state["u"], state["theta"], thr)
+
+    def _h_domains(self, h_elements: NDArray[np.bool_]) -> int:
+        """Number of connected regions of H elements (elements sharing a node are connected)."""
+        if not np.any(h_elements):
+            return 0
+        from scipy.sparse.csgraph import connected_components
+
+        if not hasattr(self, "_elem_graph"):
+            ne = self.mesh.cells.shape[0]
+            inc = sp.csr_matrix((np.ones(self.mesh.cells.size), (np.repeat(
+                np.arange(ne), self.mesh.cells.shape[1]), self.mesh.cells.ravel())),
+                shape=(ne, self.n))
+            self._elem_graph = (inc @ inc.T).tocsr()
+        sel = np.flatnonzero(h_elements)
+        return int(connected_components(self._elem_graph[sel][:, sel], directed=False)[0])
 
     def _theta_equilibrium(self, J: FloatArray) -> FloatArray:
         """θ solving ``−κΔθ + H_θ(θ − J) = 0`` (natural BCs) for a given ``J`` field."""
@@ -518,13 +718,21 @@ class PlaneModel:
 
     def _assemble(self, u: FloatArray, theta: FloatArray, J_n: FloatArray, u_n: FloatArray,
                   dt: float, tangent: bool, eps_v: float = 1.0, p_ram: float | None = None,
-                  J_s: FloatArray | None = None
+                  J_s: FloatArray | None = None, dt_visc: float | None = None
                   ) -> tuple[FloatArray, FloatArray, dict[str, Any]] | None:
-        """Residual (and CSR data of the tangent) at ``(u, θ)``; ``None`` outside the domain."""
+        """Residual (and CSR data of the tangent) at ``(u, θ)``; ``None`` outside the domain.
+
+        ``J_n`` and ``dt_visc`` (default ``dt``) define the viscous rate ``(J − J_n)/dt_visc``
+        (``J*``, ``Δt*`` of :meth:`history_point`); ``u_n``, ``dt`` the friction slip rate.
+        Element matrices are batched matrix products over the quadrature points
+        (``K_uu = Σ_q Bᵀ (w A) B`` as one ``(2nn × nq nF) @ (nq nF × 2nn)`` product).
+        """
         t0 = time.perf_counter()
         geo, mat, mesh = self.geo, self.mat, self.mesh
         c = mesh.cells
         nn = c.shape[1]
+        ne, nq = geo.w.shape
+        nF = geo.nF
         ue = self._element_u(u)
         F = geo.deformation_gradient(ue)
         J = (F[..., 0] * F[..., 3] - F[..., 1] * F[..., 2]) * (F[..., 4] if geo.axisymmetric else 1.0)
@@ -532,54 +740,58 @@ class PlaneModel:
         if not (np.all(J > lo) and np.all(J < hi)):
             return None
         the = theta[c]
-        tq = np.einsum("qa,ea->eq", geo.N, the)
-        resp = point_response(mat, F, tq, J_n, dt, self.xi_shift, want_tangent=tangent, J_s=J_s)
+        tq = the @ geo.N.T
+        resp = point_response(mat, F, tq, J_n, dt if dt_visc is None else dt_visc, self.xi_shift,
+                              want_tangent=tangent, J_s=J_s)
         if not np.all(np.isfinite(resp.s)):
             return None
         w = geo.w
         H = self.penalty
+        Bt = self._Bt  # (ne, nq, 2nn, nF)
         wP = w[..., None] * resp.P
-        r_u = np.einsum("eqk,eqka->ea", wP, geo.B)
-        r_t = np.einsum("eab,eb->ea", self._Ktt, the) - H * np.einsum("eq,qa->ea", w * J, geo.N)
+        r_u = np.einsum("eqak,eqk->ea", Bt, wP)
+        r_t = np.einsum("eab,eb->ea", self._Ktt, the) - H * ((w * J) @ geo.N)
         aux: dict[str, Any] = {"resp": resp}
         if tangent:
-            BA = np.einsum("eqka,eqkl->eqal", geo.B, w[..., None, None] * resp.A)
-            Kuu = np.einsum("eqal,eqlb->eab", BA, geo.B)
-            Kut = -H * np.einsum("eqka,eqk,qb->eab", geo.B, w[..., None] * resp.cof, geo.N)
+            wA = w[..., None, None] * resp.A
+            BA = np.matmul(Bt, wA).transpose(0, 2, 1, 3).reshape(ne, 2 * nn, nq * nF)
+            Kuu = BA @ self._Bflat
+            v = np.matmul(Bt, (w[..., None] * resp.cof)[..., None])[..., 0]  # (ne, nq, 2nn)
+            Kut = -H * (v.transpose(0, 2, 1) @ geo.N)
         if self.c_plate > 0:
             cp = self.c_plate
-            v = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[c]) / dt
-            g, dg = vector_sgn(v, eps_v)
+            vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[c]) / dt
+            g, dg = vector_sgn(vq, eps_v)
             P, A = resp.P, resp.A
             tau = -(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3])
             coef = w * cp * tau
-            r_u[:, :nn] += np.einsum("eq,qa->ea", coef * g[..., 0], geo.N)
-            r_u[:, nn:] += np.einsum("eq,qa->ea", coef * g[..., 1], geo.N)
-            aux["plate_power"] = (coef[..., None] * g * v).sum()
+            r_u[:, :nn] += (coef * g[..., 0]) @ geo.N
+            r_u[:, nn:] += (coef * g[..., 1]) @ geo.N
+            aux["plate_power"] = (coef[..., None] * g * vq).sum()
             if tangent:
                 dtau = -(A[..., 2, :] * F[..., 2, None] + A[..., 3, :] * F[..., 3, None])
                 dtau[..., 2] -= P[..., 2]
                 dtau[..., 3] -= P[..., 3]
-                dtau_du = np.einsum("eql,eqlb->eqb", dtau, geo.B)  # (ne, nq, 2nn)
+                dtau_du = np.einsum("eqbl,eql->eqb", Bt, dtau)  # (ne, nq, 2nn)
                 dtau_dth = H * (resp.cof[..., 2] * F[..., 2] + resp.cof[..., 3] * F[..., 3])
+                NT = geo.N.T[None]  # (1, nn, nq)
                 for ci in range(2):
                     sl = slice(ci * nn, (ci + 1) * nn)
-                    Kuu[:, sl, :] += np.einsum("eq,qa,eqb->eab", w * cp * g[..., ci], geo.N, dtau_du)
-                    Kut[:, sl, :] += np.einsum("eq,qa,qb->eab", w * cp * g[..., ci] * dtau_dth,
-                                               geo.N, geo.N)
+                    wg = (w * cp * g[..., ci])[:, None, :]
+                    Kuu[:, sl, :] += (NT * wg) @ dtau_du
+                    Kut[:, sl, :] += (NT * (wg * dtau_dth[:, None, :])) @ geo.N
                     for di in range(2):
-                        Kuu[:, sl, di * nn:(di + 1) * nn] += np.einsum(
-                            "eq,qa,qb->eab", coef * dg[..., ci, di] / dt, geo.N, geo.N)
+                        Kuu[:, sl, di * nn:(di + 1) * nn] += (
+                            NT * (coef * dg[..., ci, di] / dt)[:, None, :]) @ geo.N
         re = np.hstack([r_u, r_t])
         r = np.bincount(self.edofs.ravel(), weights=re.ravel(), minlength=self.ndof)
         data = np.zeros(0)
         if tangent:
             nd = 3 * nn
-            Ke = np.empty((c.shape[0], nd, nd))
+            Ke = np.empty((ne, nd, nd))
             Ke[:, : 2 * nn, : 2 * nn] = Kuu
             Ke[:, : 2 * nn, 2 * nn:] = Kut
-            Ke[:, 2 * nn:, : 2 * nn] = np.swapaxes(-H * np.einsum(
-                "eqka,eqk,qb->eab", geo.B, w[..., None] * resp.cof, geo.N), 1, 2)
+            Ke[:, 2 * nn:, : 2 * nn] = -H * (geo.N.T @ v)  # K_θu = K_uθᵀ without plate terms
             Ke[:, 2 * nn:, 2 * nn:] = self._Ktt
             data = np.bincount(self._scatter, weights=Ke.ravel(), minlength=self.nnz)
         if p_ram is not None:
@@ -601,17 +813,20 @@ class PlaneModel:
         return r, data, aux
 
     def _new_state(self, old: State, t: float, dt: float, u: FloatArray, theta: FloatArray,
-                   r: FloatArray, aux: dict[str, Any], kind: str, control: Control) -> State:
+                   r: FloatArray, aux: dict[str, Any], kind: str, control: Control,
+                   J_star: FloatArray | None = None, dt_eff: float | None = None) -> State:
         geo = self.geo
         J = aux["resp"].J
         J_n = old["J"]
+        J_star = J_n if J_star is None else J_star
+        dt_eff = dt if dt_eff is None else dt_eff
         if kind == "displacement":
             d = float(control.value)
         else:
             d = float(-u[self.ram_nodes, 1] @ self.ram_weights / self.area)
         p_top, p_bot = self._pressures(r, kind, float(control.value) if kind == "pressure" else None)
         dJ = J - J_n
-        visc = float((geo.w * self.mat.viscosity * dJ**2 / dt).sum()) / self.area
+        visc = float((geo.w * self.mat.viscosity * (J - J_star) / dt_eff * dJ).sum()) / self.area
         fric = 0.0
         extra: dict[str, Any] = {}
         if self.mat.p_f > 0 and old.get("J_s") is not None:
@@ -621,17 +836,21 @@ class PlaneModel:
             g = rounded_clip((old["J_s"] - J) / wres)[1]
             fric = float((geo.w * self.mat.p_f * g * (-dJ)).sum()) / self.area
             extra["J_s"] = J + wres * g
+        if "J_prev" in old:
+            extra["J_prev2"] = old["J_prev"]
         plate = float(aux.get("plate_power", 0.0)) * dt / self.area
         wall = float(aux.get("wall_power", 0.0)) * dt / self.area
-        work = 0.5 * (p_top + old["ram_pressure"]) * (d - old["ram_displacement"])
-        return {"t": float(t), "dt": float(dt), "u": u, "theta": theta, "J": J,
-                "u_rate": (u - old["u"]) / dt, "ram_displacement": d, "ram_pressure": p_top,
-                "bottom_pressure": p_bot,
+        work = 0.5 * (p_top + old["ram_pressure"]) * (d - old["d"])
+        return {"t": float(t), "dt": float(dt), "u": u, "theta": theta, "J": J, "J_prev": J_n,
+                "u_rate": (u - old["u"]) / dt, "d": d, "ram_displacement": d,
+                "ram_pressure": p_top, "bottom_pressure": p_bot,
                 "viscous_dissipation": old["viscous_dissipation"] + visc,
                 "ram_work": old["ram_work"] + work,
                 "friction_dissipation": old["friction_dissipation"] + fric + plate + wall,
+                "resistance_dissipation": old.get("resistance_dissipation", 0.0) + fric,
                 "plate_friction_work": old["plate_friction_work"] + plate,
                 "wall_friction_work": old["wall_friction_work"] + wall,
+                "stored_energy0": old.get("stored_energy0", 0.0),
                 "iterations": 0, **extra}
 
 

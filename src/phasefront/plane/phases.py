@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ..energy import Custom, Energy
 
-__all__ = ["MaxwellData", "uniaxial_energy", "maxwell_data"]
+__all__ = ["MaxwellData", "uniaxial_energy", "maxwell_data", "critical_shear_modulus"]
 
 FloatArray = NDArray[np.float64]
 
@@ -63,6 +63,28 @@ def uniaxial_energy(energy: Energy, shear_modulus: float, axisymmetric: bool) ->
         return G / lam**3
 
     return energy + Custom(ws, dws, d2ws, domain=(1e-6, 1e6))  # type: ignore[call-arg]
+
+
+def _d2ws_unit(lam: FloatArray, axisymmetric: bool) -> FloatArray:
+    """``∂²W_s/∂λ²`` for ``G = 1`` (1/… dimensionless factor of G)."""
+    if axisymmetric:
+        return 0.5 * ((2 / 3) * lam ** (-2 / 3) - (4 / 3) * lam ** (-2 / 3)
+                      + (10 / 9) * (2 + lam**2) * lam ** (-8 / 3))
+    return 1.0 / lam**3
+
+
+def critical_shear_modulus(energy: Energy, axisymmetric: bool, n: int = 4001) -> float:
+    """Smallest ``G`` that makes ``φ + W_s`` convex: ``min over φ'' < 0 of −φ''/W_s''(λ; G=1)``
+    (Pa); ``0`` for a convex ``φ``. Below it the uniaxial energy keeps a spinodal range, which
+    is necessary (not sufficient for a Maxwell plateau close to φ's) for a transformation."""
+    lo, hi = energy.domain
+    lam = np.linspace(max(lo, 0.3), min(hi, 1.2), n)[1:-1]
+    with np.errstate(all="ignore"):
+        d2 = np.asarray(energy.d2phi(lam), dtype=float)
+    neg = np.isfinite(d2) & (d2 < 0)
+    if not np.any(neg):
+        return 0.0
+    return float(np.max(-d2[neg] / _d2ws_unit(lam[neg], axisymmetric)))
 
 
 def maxwell_data(energy: Energy, n: int = 20001) -> MaxwellData:
