@@ -6,7 +6,8 @@ stretch λ, nodal quadrature, the ram pressure a border unknown) and
 pressure the reaction of the Dirichlet row) — must agree to within their discretisation
 errors, and their difference must vanish under refinement. The scene is the seeded quartic
 column of :mod:`column_scenes` (Maxwell start, 1 cm H seed), with the stroke shortened so the
-front sweeps α ≈ 0.1 → 0.4 (5 s of ram travel).
+front sweeps α ≈ 0.1 → 0.4 (5 s of ram travel). Also: a pressure-controlled run (front speed
+against the exact travelling wave) and a load–unload run with the friction resistance p_f.
 """
 
 from __future__ import annotations
@@ -148,7 +149,7 @@ def test_plateau_against_travelling_wave_theory(runs):
 def test_runtime(runs):
     """All six runs together stay inside the verification budget."""
     total = sum(r["seconds"] for pair in runs.values() for r in pair.values())
-    assert total < 40.0, total
+    assert total < 30.0, total
 
 
 # -- pressure control -------------------------------------------------------------------------
@@ -182,3 +183,27 @@ def test_pressure_control_agrees_with_p1():
 
     assert speed(ha) == pytest.approx(V, rel=1e-2), (speed(ha), V)
     assert speed(ha) == pytest.approx(speed(hb), rel=1e-2), (speed(ha), speed(hb))
+
+
+def test_friction_resistance_agrees_with_p1():
+    """The rate-independent resistance (p_f = 1.9 kPa of RingBuckling's φ_f, physics.md §8),
+    evaluated at the quadrature points from the nodal slider: loading plateau and the
+    pressure after a small unloading agree with the P1 model (measured 3·10⁻⁵ and 1.5·10⁻³)."""
+    from phasefront.energy import RingBuckling
+
+    scene = pf.Scene.from_dict({
+        "geometry": {"height": 0.1, "elements": 200},
+        "material": {"energy": RingBuckling(), "viscosity": 200.0, "capillarity": 0.04,
+                     "friction_dissipation": True},
+        "ram": {"history": [[0.0, 0.0], [3.0, 0.003], [3.5, 0.0029]]},
+        "initial": {"state": "maxwell", "seed": 0.01},
+    })
+    a, b = drive_model(HermiteColumnModel, scene), drive_model(ColumnModel, scene)
+    assert a["model"].p_f > 0.0
+    ha, hb = a["history"], b["history"]
+    load_a = (ha["time"] > 1.0) & (ha["time"] < 3.0)
+    load_b = (hb["time"] > 1.0) & (hb["time"] < 3.0)
+    pa, pb = np.median(ha["ram_pressure"][load_a]), np.median(hb["ram_pressure"][load_b])
+    assert pa == pytest.approx(pb, rel=5e-3)
+    assert abs(ha["ram_pressure"][-1] - hb["ram_pressure"][-1]) < 1e-2 * pb
+    assert ha["alpha"][-1] == pytest.approx(hb["alpha"][-1], abs=2e-3)
