@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from phasefront.plane import PlaneModel
-from phasefront.plane.linear_solver import SparseLU
+from phasefront.plane.linear_solver import Pardiso, SparseLU
 from phasefront.plane.march import march
 from phasefront.scenes import Scene
 from phasefront.stepping.model import Control
@@ -50,14 +50,16 @@ def kernel_costs(n: int, orderings: list[str]) -> None:
     out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.nnz:9d} assembly={ta:6.3f}s"]
     for o in orderings:
         t0 = time.perf_counter()
-        SparseLU(o).solve(K, rhs)
+        solver = Pardiso(symmetric=True) if o == "pardiso" else SparseLU(o)
+        solver.factorize(K)
+        solver.solve(rhs)
         out.append(f"{o}={time.perf_counter() - t0:6.3f}s")
     out.append(f"rss={rss_mb():.0f}MB")
     print(" ".join(out), flush=True)
 
 
-def full_run(n: int, rtol: float) -> None:
-    m = PlaneModel(default_cell(n))
+def full_run(n: int, rtol: float, G: float | None) -> None:
+    m = PlaneModel(default_cell(n, **({} if G is None else {"shear_modulus": G})))
     st = m.initial_state()
     stroke = 0.2 * (1 - (m.maxwell.lam_H or 0.8)) * 0.9
     v = 1e-3
@@ -68,8 +70,10 @@ def full_run(n: int, rtol: float) -> None:
     its = sum(r.get("iterations", 0) for r in res.rows)
     last = res.rows[-1]
     print(f"run n={n}: wall={wall:.1f}s steps={res.steps} rejected={res.rejected} "
-          f"failures={res.failures} reason={res.reason} assembly={m.profile.assembly:.1f}s "
-          f"({m.profile.assemblies}) solve={m.profile.solve:.1f}s ({m.profile.solves}) "
+          f"failures={res.failures} reason={res.reason} solver={m.solver.name} "
+          f"assembly={m.profile.assembly:.1f}s ({m.profile.assemblies}) "
+          f"factorisations={m.profile.factor_time:.1f}s ({m.profile.factorisations}) "
+          f"solve={m.profile.solve:.1f}s ({m.profile.solves}) "
           f"p_ram={last['ram_pressure']:.0f} front={last['front_position']:.4f} "
           f"alpha={last['alpha']:.3f} rss={rss_mb():.0f}MB  (iterations logged every 10th: {its})")
 
@@ -77,12 +81,13 @@ def full_run(n: int, rtol: float) -> None:
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", type=int, nargs="*", default=[50, 100, 200])
-    ap.add_argument("--orderings", nargs="*", default=["MMD_AT_PLUS_A", "COLAMD"])
+    ap.add_argument("--orderings", nargs="*", default=["pardiso", "COLAMD"])
     ap.add_argument("--run", type=int, default=0)
     ap.add_argument("--rtol", type=float, default=2e-3)
+    ap.add_argument("--G", type=float, default=None, help="material.shear_modulus, Pa")
     a = ap.parse_args()
-    np.seterr(all="raise")
+    np.seterr(all="raise", under="ignore")
     for n in a.sizes:
         kernel_costs(n, a.orderings)
     if a.run:
-        full_run(a.run, a.rtol)
+        full_run(a.run, a.rtol, a.G)
