@@ -11,6 +11,8 @@ depth ``H − Y_f``.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -49,6 +51,39 @@ def front_depths(mesh: PlaneMesh, u: FloatArray, theta: FloatArray, threshold: f
     return front_positions(mesh, u, theta, threshold)[0]
 
 
+def _line_sampler(mesh: PlaneMesh) -> tuple[FloatArray, FloatArray, Any]:
+    """Vertical sample lines of an unstructured mesh and the sparse linear-interpolation
+    matrix from nodal values to their points (Delaunay of the nodes; NaN rows outside),
+    cached on the mesh object."""
+    cached = getattr(mesh, "_line_sampler", None)
+    if cached is not None and cached[2].shape[1] == mesh.n_nodes:
+        return cached  # type: ignore[no-any-return]
+    import scipy.sparse as sp
+    from scipy.spatial import Delaunay
+
+    n_lines = max(4, int(np.sqrt(mesh.n_nodes)))
+    xs = np.linspace(mesh.points[:, 0].min(), mesh.points[:, 0].max(), n_lines + 2)[1:-1]
+    ys = np.linspace(0.0, mesh.height, 4 * n_lines + 1)
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    q = np.column_stack([X.ravel(), Y.ravel()])
+    tri = Delaunay(mesh.points)
+    simplex = tri.find_simplex(q)
+    inside = simplex >= 0
+    T = tri.transform[simplex[inside]]
+    b2 = np.einsum("nij,nj->ni", T[:, :2], q[inside] - T[:, 2])
+    bary = np.column_stack([b2, 1.0 - b2.sum(1)])
+    rows = np.repeat(np.flatnonzero(inside), 3)
+    cols = tri.simplices[simplex[inside]].ravel()
+    W = sp.csr_matrix((bary.ravel(), (rows, cols)), shape=(len(q), mesh.n_nodes))
+    outside = np.flatnonzero(~inside)
+    if outside.size:  # mark rows outside the hull: a NaN weight on node 0
+        W = W + sp.csr_matrix((np.full(outside.size, np.nan), (outside, np.zeros_like(outside))),
+                              shape=W.shape)
+    out = (xs, ys, W)
+    mesh._line_sampler = out  # type: ignore[attr-defined]
+    return out
+
+
 def front_positions(mesh: PlaneMesh, u: FloatArray, theta: FloatArray,
                     threshold: float) -> tuple[FloatArray, FloatArray]:
     """Current and reference depths of the front along each vertical line, m (arrays of the
@@ -58,14 +93,9 @@ def front_positions(mesh: PlaneMesh, u: FloatArray, theta: FloatArray,
         y = mesh.points[g[0], 1]
         both = np.array([line_front_both(y, u[col, 1], theta[col], threshold) for col in g])
         return both[:, 0], both[:, 1]
-    from scipy.interpolate import LinearNDInterpolator
-
-    n_lines = max(4, int(np.sqrt(mesh.n_nodes)))
-    xs = np.linspace(mesh.points[:, 0].min(), mesh.points[:, 0].max(), n_lines + 2)[1:-1]
-    ys = np.linspace(0.0, mesh.height, 4 * n_lines + 1)
-    X, Y = np.meshgrid(xs, ys, indexing="ij")
-    interp = LinearNDInterpolator(mesh.points, np.column_stack([u[:, 1], theta]))
-    vals = interp(np.column_stack([X.ravel(), Y.ravel()])).reshape(n_lines, len(ys), 2)
+    xs, ys, W = _line_sampler(mesh)
+    n_lines = len(xs)
+    vals = (W @ np.column_stack([u[:, 1], theta])).reshape(n_lines, len(ys), 2)
     out = []
     for i in range(n_lines):
         ok = np.isfinite(vals[i, :, 0])
