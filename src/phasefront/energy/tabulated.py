@@ -10,8 +10,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
-
 from .base import Energy, FloatArray, as_array
 
 __all__ = ["Tabulated"]
@@ -55,6 +53,8 @@ class Tabulated(Energy):
             raise ValueError(f"Tabulated: lam must increase; lam[{i}]={x[i]} > lam[{i + 1}]={x[i + 1]}")
         if x[0] <= 0:
             raise ValueError(f"Tabulated: stretches must be > 0, got lam[0] = {x[0]}")
+        from scipy.interpolate import CubicSpline  # here, not at import: it costs ~1 s to load
+
         self.lam = x
         self.values = y
         self._spline = CubicSpline(x, y, bc_type="not-a-knot", extrapolate=True)
