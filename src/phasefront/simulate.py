@@ -193,6 +193,7 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
         ds = DriverState(state=state0, older=None, dt_next=controls.dt_initial)
         row0 = _row(model, ds, 0.0, 0)
         history.add(row0)
+        history.flush()  # history.csv exists (a valid prefix) from the first step on
         snaps.take(state0)
         if vtk is not None:
             vtk.write(state0)

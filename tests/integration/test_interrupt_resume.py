@@ -30,11 +30,11 @@ pytestmark = pytest.mark.timeout(300)
 ROOT = Path(__file__).resolve().parents[2]
 
 #: A 1D frictionless column with a little heterogeneity, VTK frames and periodic checkpoints:
-#: about 4–8 s on this machine, long enough to be interrupted in the middle.
+#: about 6 s on this machine (20 frames), long enough to be interrupted in the middle.
 SCENE = """\
 [geometry]
 height = 0.05
-elements = 500
+elements = 800
 
 [ram]
 velocity = 0.001
@@ -48,7 +48,7 @@ checkpoint_every = 40
 
 [output]
 vtk = true
-every = 2.0
+every = 0.5
 """
 
 
@@ -84,15 +84,17 @@ def _start(scene: Path, out: Path, resume: bool = False) -> subprocess.Popen[str
                             stderr=subprocess.PIPE, text=True)
 
 
-def _wait_for_rows(out: Path, proc: subprocess.Popen[str], seconds: float) -> None:
-    """Wait until the run is stepping (history.csv exists), then ``seconds`` more."""
-    deadline = time.monotonic() + 60.0
-    while not (out / "history.csv").exists():
-        assert proc.poll() is None, f"run ended before it started stepping: {proc.communicate()}"
-        assert time.monotonic() < deadline, "the run never wrote history.csv"
-        time.sleep(0.05)
-    time.sleep(seconds)
-    assert proc.poll() is None, "the run finished before it could be interrupted: make it longer"
+def _wait_for_frames(out: Path, proc: subprocess.Popen[str], frames: int) -> None:
+    """Wait until the run has written ``frames`` frames (about a quarter of the run)."""
+    deadline = time.monotonic() + 120.0
+    while True:
+        assert proc.poll() is None, "the run finished before it could be interrupted: " \
+                                    f"make it longer ({proc.communicate()})"
+        assert time.monotonic() < deadline, "the run never got going"
+        pvd = out / "frames.pvd"
+        if pvd.exists() and len(read_pvd(pvd)) >= frames:
+            return
+        time.sleep(0.02)
 
 
 def _frames(out: Path) -> list[tuple[float, str]]:
@@ -111,7 +113,8 @@ def _assert_valid_prefix(out: Path, reference: dict[str, np.ndarray], killed: bo
     h = read_history(out / "history.csv")
     assert list(h) == list(HISTORY_COLUMNS)
     n = h["time"].size
-    assert n >= 2, "the interrupted run should have completed some steps"
+    # after a signal every completed step is there; after SIGKILL at least the initial row
+    assert n >= (1 if killed else 2), "the interrupted run should have completed some steps"
     assert n < reference["time"].size
     for k in h:
         assert np.all(np.isfinite(h[k])), f"history column {k} holds non-finite values"
@@ -169,7 +172,7 @@ def test_interrupt_then_resume_ends_exactly_where_an_uninterrupted_run_ends(
     ref_history = read_history(ref / "history.csv")
     out = tmp_path / "run"
     proc = _start(scene, out)
-    _wait_for_rows(out, proc, 1.0)
+    _wait_for_frames(out, proc, 5)
     sent = time.monotonic()
     proc.send_signal(signum)
     _, stderr = proc.communicate(timeout=60)
@@ -206,7 +209,7 @@ def test_killed_run_resumes_exactly_from_an_older_checkpoint(
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline
         time.sleep(0.05)
-    time.sleep(0.5)
+    time.sleep(0.2)
     assert proc.poll() is None, "the run finished before it could be killed"
     proc.kill()
     proc.communicate(timeout=60)
@@ -237,3 +240,113 @@ def test_resume_refuses_a_different_scene(tmp_path: Path, reference: tuple[Path,
         pf.run(other, resume=True, directory=out)
     with pytest.raises(SceneError, match=r"^output\.directory: nothing to resume"):
         pf.run(other, resume=True, directory=tmp_path / "empty")
+
+
+def test_resume_from_any_periodic_checkpoint_is_exact(tmp_path: Path,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    """In-process: keep a copy of the checkpoint after every step, then resume from the awkward
+    ones — taken at an output time (the bug this caught: the output index was saved before it
+    advanced) — as a killed run would, and compare with the uninterrupted run bit for bit."""
+    import shutil
+    import warnings
+
+    import phasefront as pf
+    from phasefront.scenes import Scene
+    from phasefront.stepping import trackers
+
+    scene = Scene.from_dict({"geometry": {"height": 0.02, "elements": 100},
+                             "ram": {"velocity": 1e-3}, "numerics": {"rtol": 1e-4,
+                                                                     "checkpoint_every": 1},
+                             "output": {"vtk": True, "every": 1.0}})
+    copies = tmp_path / "copies"
+    copies.mkdir()
+    save = trackers.CheckpointTracker.save
+
+    def keeping(self: trackers.CheckpointTracker, ds: object) -> None:
+        save(self, ds)  # type: ignore[arg-type]
+        shutil.copy(self.path, copies / f"{ds.step:05d}.npz")  # type: ignore[attr-defined]
+
+    monkeypatch.setattr(trackers.CheckpointTracker, "save", keeping)
+    full = tmp_path / "full"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = pf.run(scene, directory=full)
+    monkeypatch.setattr(trackers.CheckpointTracker, "save", save)
+    assert ref.completed and ref.stats["rejected"] > 0
+
+    outs = set(t for t, _ in read_pvd(full / "frames.pvd"))
+    at_output = [ck for ck in sorted(copies.glob("*.npz"))[1:-1]
+                 if load_checkpoint(ck)[0]["state/t"] in outs]
+    assert at_output
+    for ck in at_output[:2]:
+        run_dir = tmp_path / ck.stem
+        shutil.copytree(full, run_dir)
+        shutil.copy(ck, run_dir / "checkpoint.npz")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            again = pf.run(scene, directory=run_dir, resume=True)
+        assert again.stop_reason == "completed"
+        for k in ref.history:
+            assert np.array_equal(ref.history[k], again.history[k]), (ck.name, k)
+        assert [s.time for s in again.snapshots] == [s.time for s in ref.snapshots]
+        assert _frames(run_dir) == _frames(full)
+        assert again.stats == ref.stats
+
+
+def test_interrupted_right_after_a_rejected_step_resumes_exactly() -> None:
+    """The driver must remember that the last attempt was rejected (no step growth right
+    after trouble): stop exactly then, checkpoint, restore, continue — same steps as without."""
+    import math
+
+    from phasefront.stepping.driver import DriverState, StepControls, drive
+    from phasefront.stepping.model import Control, StepOutcome
+    from phasefront.stepping.trackers import checkpoint_payload, restore_payload
+
+    class Model:
+        order = 1
+
+        def step(self, state, t, dt, control):  # type: ignore[no-untyped-def]
+            return StepOutcome({"t": t, "dt": dt, "y": state["y"] + dt}, True, 1, "", 0.0)
+
+        def max_step(self, state):  # type: ignore[no-untyped-def]
+            return math.inf
+
+        def error_estimate(self, new, old, older):  # type: ignore[no-untyped-def]
+            return 1.0 if 0.3 < new["t"] < 0.4 and new["dt"] > 0.01 else 0.0
+
+        def diagnostics(self, state):  # type: ignore[no-untyped-def]
+            return {"ram_pressure": float(state["y"])}
+
+    class Times:
+        def __init__(self) -> None:
+            self.t: list[float] = []
+
+        def on_step(self, ds, row):  # type: ignore[no-untyped-def]
+            self.t.append(row["time"])
+
+        def on_output(self, ds, row):  # type: ignore[no-untyped-def]
+            pass
+
+        def on_finish(self, ds, row, reason):  # type: ignore[no-untyped-def]
+            pass
+
+    controls = StepControls(rtol=1e-3, dt_initial=0.01, dt_max=1.0, dt_min=1e-9, max_steps=10**4)
+
+    def fresh() -> DriverState:
+        return DriverState(state={"t": 0.0, "dt": 0.0, "y": 0.0}, older=None, dt_next=0.01)
+
+    def go(ds: DriverState, times: Times, stop=lambda: False):  # type: ignore[no-untyped-def]
+        return drive(Model(), lambda t: Control("displacement", t, 1.0), 2.0, [2.0], [],
+                     controls, [times], ds, should_stop=stop)
+
+    whole = Times()
+    _, reason = go(fresh(), whole)
+    assert reason == "completed"
+    part, ds = Times(), fresh()
+    ds, reason = go(ds, part, stop=lambda: ds.just_rejected)
+    assert reason == "interrupted" and ds.just_rejected and ds.rejected == 1
+    arrays, meta = checkpoint_payload(ds)
+    restored = restore_payload(dict(arrays), json.loads(json.dumps(meta)))
+    _, reason = go(restored, part)
+    assert reason == "completed"
+    assert part.t == whole.t

@@ -89,7 +89,11 @@ def _attempt(model: Model, state: State, t_new: float, dt: float, control: Any) 
 
 
 class Tracker(Protocol):
-    """Observer of the loop (history, frames, progress, checkpoints)."""
+    """Observer of the loop (history, frames, progress, checkpoints).
+
+    Optionally also ``on_step_end(ds, row)``, called after ``on_step`` and any ``on_output`` of
+    the same step, once the driver state is complete (where checkpoints are taken).
+    """
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None: ...
 
@@ -177,6 +181,8 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
         if should_stop():
             reason = "interrupted"
             break
+        while ds.output_index < outs.size and outs[ds.output_index] <= t * (1 + 1e-12):
+            ds.output_index += 1  # already reached (e.g. a checkpoint taken at an output time)
         nxt = stops[stops > t * (1 + 1e-12) + 1e-300]
         t_stop = float(nxt[0]) if nxt.size else end_time
         if ds.output_index < outs.size:
@@ -238,5 +244,11 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
             for tr in trackers:
                 tr.on_output(ds, row)
             ds.output_index += 1
+        # The step is complete (outputs written, output index advanced): a consistent point to
+        # checkpoint from.
+        for tr in trackers:
+            end = getattr(tr, "on_step_end", None)
+            if end is not None:
+                end(ds, row)
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
     return reason, row

@@ -308,12 +308,16 @@ class CheckpointTracker:
         self.written += 1
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
-        if (self.every and ds.step % self.every == 0) or (
-                self.every_s and _time.monotonic() - self._last >= self.every_s):
-            self.save(ds)
+        pass
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
+
+    def on_step_end(self, ds: DriverState, row: dict[str, float]) -> None:
+        """Periodic checkpoints, after the step's outputs (frame, snapshot, output index)."""
+        if (self.every and ds.step % self.every == 0) or (
+                self.every_s and _time.monotonic() - self._last >= self.every_s):
+            self.save(ds)
 
     def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None:
         if not reason.startswith("error:"):
