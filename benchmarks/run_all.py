@@ -1,0 +1,164 @@
+"""Run every benchmark (``make bench``) and write the summary table ``benchmarks/results/table.md``.
+
+Order: the Maxwell construction (``bench_maxwell.py``, if present), the column work–precision,
+scaling and friction benchmarks (``bench_column.py``), the 2D cell (``bench_plane.py``, if
+present), the parameter sweep (``bench_sweep.py``, if present), and the stability stress test
+(``bench_stress.py``). Each runs in its own subprocess with the thread variables pinned to 1
+(set here before anything imports numpy); their output is streamed and each script saves JSON
+(+ PNG) under ``benchmarks/results/``. ``--quick`` runs the reduced versions (about 2 minutes
+on an idle 2-core machine).
+"""
+
+from __future__ import annotations
+
+import os
+
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import common  # noqa: E402
+
+
+def _run(script: str, args: list[str]) -> tuple[int, float]:
+    path = HERE / script
+    if not path.exists():
+        print(f"\n### {script}: not present, skipped")
+        return -1, 0.0
+    print(f"\n### {script} {' '.join(args)}", flush=True)
+    t0 = time.perf_counter()
+    rc = subprocess.call([sys.executable, str(path), *args], cwd=str(HERE.parent))
+    dt = time.perf_counter() - t0
+    print(f"### {script}: exit {rc}, {dt:.1f} s", flush=True)
+    return rc, dt
+
+
+def _load(name: str) -> dict[str, Any] | None:
+    p = common.RESULTS / f"{name}.json"
+    try:
+        return json.loads(p.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _f(x: Any, fmt: str) -> str:
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return "–"
+    return format(v, fmt) if math.isfinite(v) else "–"
+
+
+def summary_table(quick: bool) -> str:
+    """Markdown table of the headline numbers, every one read from this run's JSON files."""
+    lines = [f"| benchmark | measured ({'quick' if quick else 'full'} run) | target |",
+             "|---|---|---|"]
+    mx = _load("bench_maxwell")
+    if mx and mx.get("rows"):
+        batches = [r for r in mx["rows"] if r.get("batch", 1) > 1]
+        if batches:
+            top = max(batches, key=lambda r: r["batch"] / r["median_s"])
+            err = max(float(r["max_error"]) for r in mx["rows"])
+            lines.append(f"| Maxwell construction, vectorised | {top['batch'] / top['median_s']:.3g} "
+                         f"per s ({top['case']}, batch {top['batch']}); max error over all cases "
+                         f"{err:.1e} | ≥ 10⁴ per s at 1e-10 |")
+    col = _load("bench_column")
+    if col and "frictionless" in col:
+        for key, sc in col["frictionless"].items():
+            if not isinstance(sc, dict) or "runs" not in sc:
+                continue
+            delta = sc["problem"]["delta"]
+            bp = sc.get("best_peer", {})
+            levels = [lv for lv in bp.get("levels", []) if lv.get("ratio") is not None]
+            if levels:
+                tight = min(levels, key=lambda lv: lv["error"])
+                lines.append(
+                    f"| frictionless column, δ = L/{1 / delta:.0f}: speed-up vs best peer at "
+                    f"equal or better plateau error | {_f(bp.get('min_ratio'), '.2f')}× … "
+                    f"{_f(bp.get('max_ratio'), '.2f')}× over {len(levels)} error levels; at "
+                    f"{_f(tight['error'], '.1e')}: {tight['best_peer']} {_f(tight['peer_runtime'], '.2f')} s "
+                    f"vs phasefront {tight['pf']} {_f(tight['pf_runtime'], '.2f')} s | ≥ 20× |")
+            ag = sc.get("agreement", {})
+            if "relative_difference" in ag:
+                lines.append(f"| same scene, phasefront vs solve_ivp plateau ({ag['elements']} "
+                             f"el.) | relative difference {_f(ag['relative_difference'], '.1e')} "
+                             f"| agree |")
+            runs = [r for r in sc["runs"] if r.get("solver") == "phasefront" and "err_tw" in r]
+            if runs:
+                b = min(runs, key=lambda r: r["err_tw"])
+                lines.append(f"| frictionless column, δ = L/{1 / delta:.0f}: phasefront best "
+                             f"plateau error | {_f(b['err_tw'], '.1e')} (vs travelling wave; "
+                             f"{_f(b['err_formula'], '.1e')} vs p_t + ηvI/[λ]²), front speed "
+                             f"{_f(b['err_front_speed'], '.1e')}, {b['n']} el., "
+                             f"{_f(b['runtime'], '.2f')} s | – |")
+    if col and "scaling" in col:
+        s = col["scaling"]
+        rows = s["rows"]
+        lines.append(f"| 1D cost per Newton iteration, N = {rows[0]['n']:.0e} … "
+                     f"{rows[-1]['n']:.0e} | exponent {_f(s['exponent_ge_1e3'], '.2f')} "
+                     f"(N ≥ 10³; {_f(s['exponent_last_two'], '.2f')} between the two largest); "
+                     f"{_f(rows[0]['per_iteration'] * 1e3, '.2f')} ms at N = {rows[0]['n']}, "
+                     f"{_f(rows[-1]['per_iteration'] * 1e3, '.1f')} ms at N = {rows[-1]['n']} "
+                     f"| linear (1.0) |")
+        lines.append(f"| peak memory (RSS) at N = {rows[-1]['n']:.0e} | "
+                     f"{_f(rows[-1]['maxrss_mb'], '.0f')} MiB ({_f(rows[-1]['rss_over_import_mb'], '.0f')} "
+                     f"MiB over the import) | reported |")
+    if col and "friction" in col:
+        fr = col["friction"]["rows"]
+        if fr:
+            b = min(fr, key=lambda r: r["err_p_median"])
+            lines.append(f"| column with wall friction (c·L = 2) vs sharp interface | ram "
+                         f"pressure error median {_f(b['err_p_median'], '.1e')} / max "
+                         f"{_f(b['err_p_max'], '.1e')}, front {_f(b['err_xf_max'], '.1e')} L "
+                         f"({b['elements']} el., {_f(b['runtime'], '.1f')} s) | – |")
+    st = _load("bench_stress_quick" if quick else "bench_stress")
+    if st:
+        rows = st["rows"]
+        fails = [r for r in rows if str(r.get("verdict", "")).startswith("FAIL")]
+        conv = [r for r in rows if r.get("verdict") == "converged"]
+        stop = [r for r in rows if r.get("verdict") == "stopped"]
+        lines.append(f"| stability stress matrix ({len(rows)} runs) | {len(conv)} converged, "
+                     f"{len(stop)} stopped with a reason, {len(fails)} failures"
+                     + (f" ({', '.join(r['name'] for r in fails)})" if fails else "")
+                     + " | 0 failures |")
+    lines.append("")
+    lines.append(common.machine_line())
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args(argv)
+    q = ["--quick"] if args.quick else []
+    print(common.machine_line())
+    t0 = time.perf_counter()
+    status = {}
+    status["bench_maxwell.py"] = _run("bench_maxwell.py", [])
+    status["bench_column.py"] = _run("bench_column.py", q)
+    status["bench_plane.py"] = _run("bench_plane.py", ["--sizes", "50"] if args.quick
+                                    else ["--sizes", "50", "100", "200", "--run", "50"])
+    status["bench_sweep.py"] = _run("bench_sweep.py", q)
+    status["bench_stress.py"] = _run("bench_stress.py", q)
+    text = summary_table(args.quick)
+    common.RESULTS.mkdir(parents=True, exist_ok=True)
+    (common.RESULTS / "table.md").write_text(text + "\n")
+    print("\n## summary (benchmarks/results/table.md)\n")
+    print(text)
+    print(f"\nall benchmarks: {time.perf_counter() - t0:.0f} s; exit codes "
+          + ", ".join(f"{k} {v[0]}" for k, v in status.items()))
+    return 0 if all(v[0] in (0, -1) for v in status.values()) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
