@@ -95,7 +95,17 @@ def median_time(f: Callable[[], Any], repeat: int) -> tuple[float, Any, list[flo
 
 
 def rss_mb() -> float:
-    """Peak resident set size of this process so far (MiB; ``ru_maxrss`` is KiB on Linux)."""
+    """Peak resident set size of this process so far (MiB).
+
+    ``VmHWM`` from ``/proc/self/status`` where available: Linux keeps ``ru_maxrss`` across
+    ``exec``, so a subprocess would report its parent's peak. ``ru_maxrss`` (KiB) otherwise.
+    """
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return float(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
