@@ -108,3 +108,18 @@ def test_heterogeneity_changes_the_response() -> None:
     assert np.std(m.xi_shift) > 0
     res = march(m, lambda t: Control("displacement", 1e-4 * t, 1e-4), 1.0, 0.5, 0.5, rtol=1e9)
     assert res.failures == 0
+
+
+def test_warnings_for_convexifying_shear_and_under_resolution() -> None:
+    """G = 20 kPa convexifies the default RingBuckling in uniaxial strain (critical G ≈ 10.9
+    kPa plane); 4 elements over 2 cm do not resolve δ ≈ 5.6 mm."""
+    from phasefront.plane.phases import critical_shear_modulus
+
+    with pytest.warns(UserWarning, match="shear_modulus = 2e\\+04 Pa makes the uniaxial energy"):
+        m = PlaneModel(_scene("cell").replace({"material.shear_modulus": 2e4}))
+    assert m.maxwell.lam_L is None and np.isnan(m.mx.p_t)
+    gc = critical_shear_modulus(m.stored, axisymmetric=False)
+    assert 1.0e4 < gc < 1.2e4
+    with pytest.warns(UserWarning, match="under-resolved"):
+        m = PlaneModel(_scene("cell"))
+    assert m.delta == pytest.approx(5.64e-3, rel=0.01) and m.maxwell.lam_L is not None
