@@ -76,7 +76,8 @@ def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Arra
 
     def admissible(z: Array) -> bool:
         lam = z[:n]
-        return bool(np.all(lam > lo) and np.all(lam < hi) and np.all(np.isfinite(z)))
+        # one pass: NaN fails both comparisons, ±inf fails one of them
+        return bool(((lam > lo) & (lam < hi)).all() and np.isfinite(z).all())
 
     def merit(z: Array) -> float:
         """Incremental potential Π (J/m²); the ram term ``P Σ m λ`` under pressure control, the

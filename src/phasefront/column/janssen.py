@@ -126,7 +126,8 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: 
 
     def admissible(z: Array) -> bool:
         lam = z[iL]
-        return bool(np.all(lam > lo) and np.all(lam < hi) and np.all(np.isfinite(z)))
+        # one pass: NaN fails both comparisons, ±inf fails one of them
+        return bool(((lam > lo) & (lam < hi)).all() and np.isfinite(z).all())
 
     z0 = np.empty(size)
     z0[iL], z0[iP], z0[iU] = guess["lam"], guess["p"], guess["u"]

@@ -179,20 +179,27 @@ class ColumnModel:
         a, b, c = (1 + w) ** 2 / (1 + 2 * w), w * w / (1 + 2 * w), dt * (1 + w) / (1 + 2 * w)
         return a * state["lam"] - b * state["lam_prev"], a * state["u"] - b * state["u_prev"], c
 
-    def max_step(self, state: State) -> float:
+    def max_step(self, state: State, dt: float = np.inf) -> float:
         """Largest step keeping the incremental problem convex near the current state (s).
 
-        Only where some node is in a spinodal range (``φ'' < 0``): the incremental Hessian
+        Only where some node is in a spinodal range (``φ'' < 0``) and the proposed step ``dt``
+        breaks the plain bound: the incremental Hessian
         ``diag(m (φ'' + η/Δt*)) + κ K`` is positive definite iff ``η/Δt* > −μ``, ``μ`` the
         smallest eigenvalue of ``M^{-1/2}(diag(m φ'') + κK)M^{-1/2}`` (one LAPACK tridiagonal
         eigenvalue, O(N)). This is physics.md §7's bound ``η/Δt > max(−φ'')`` sharpened by the
         capillary term; it binds only while something transforms. ``inf`` when nothing does.
         """
         lam = state["lam"]
-        d2 = self.stored.d2phi(lam)
-        if float(np.min(d2)) >= 0.0:
+        d2_min = float(np.min(self.stored.d2phi(lam)))
+        if d2_min >= 0.0:
+            return np.inf
+        # Cheap exit: the plain bound η/Δt* > −min φ'' already holds for the proposed step
+        # (Δt* ≥ Δt/1.5 for BDF2), so the eigenvalue is computed only when it may bind.
+        if self.eta / (dt / (1.5 if self.order == 2 else 1.0)) > -d2_min / 0.8:
             return np.inf
         from scipy.linalg import eigvalsh_tridiagonal
+
+        d2 = self.stored.d2phi(lam)
 
         m = self.grid.weights
         diag = (m * d2 + self.kappa * self.grid.stiffness_diagonal) / m

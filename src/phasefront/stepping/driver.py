@@ -187,7 +187,8 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
         t_stop = float(nxt[0]) if nxt.size else end_time
         if ds.output_index < outs.size:
             t_stop = min(t_stop, float(outs[ds.output_index]))
-        limit = model.max_step(ds.state) if hasattr(model, "max_step") else math.inf
+        limit = (model.max_step(ds.state, min(ds.dt_next, controls.dt_max))
+                 if hasattr(model, "max_step") else math.inf)
         dt = max(min(ds.dt_next, controls.dt_max, limit), controls.dt_min)
         if t + dt >= t_stop - 1e-9 * dt or t + 1.5 * dt > t_stop:
             dt = t_stop - t if t + dt >= t_stop - 1e-9 * dt else 0.5 * (t_stop - t)

@@ -80,8 +80,9 @@ class Model(Protocol):
         """Solve one backward-Euler step from ``state`` to time ``t = state["t"] + dt``."""
         ...
 
-    def max_step(self, state: State) -> float:
-        """Largest step the model can take safely from ``state`` (s); ``inf`` for no limit."""
+    def max_step(self, state: State, dt: float) -> float:
+        """Largest step the model can take safely from ``state`` (s) when ``dt`` is proposed;
+        ``inf`` for no limit."""
         ...
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
