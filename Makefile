@@ -38,7 +38,7 @@ test-all: $(TESTSTAMP)
 # Benchmarks pin BLAS/OpenMP to one thread: the machines have 2 cores and solve_ivp's dense LAPACK
 # otherwise oversubscribes them (measured 18.6 s vs 0.62 s for the same run).
 bench: $(TESTSTAMP)
-	$(PIP) install --quiet -e ".[all,bench]"
+	$(PIP) install --quiet -e ".[all,bench,fast2d]"
 	OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) benchmarks/run_all.py
 
 clean:

@@ -74,7 +74,9 @@ class Material:
     friction_dissipation: bool = key(True, "treat the energy's friction term φ_f = p_f (1 − λ) as "
                                      "rate-independent dissipation acting only in compaction",
                                      check=boolean)
-    shear_modulus: float = key(20e3, "isochoric shear modulus G (2D)", "Pa", non_negative)
+    shear_modulus: float = key(1e3, "isochoric shear modulus G (2D); above ~11 kPa it makes the "
+                               "default energy's uniaxial response convex (no transformation)",
+                               "Pa", non_negative)
 
 
 @dataclass(frozen=True)
