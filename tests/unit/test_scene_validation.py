@@ -187,12 +187,15 @@ def test_tabulated_energy_must_cover_the_stretches_of_the_run() -> None:
     validate_physics(low_top.replace({"initial.state": "maxwell", "ram.stroke": 0.005}))
 
 
-def test_convex_energy_is_refused() -> None:
-    convex = {"model": "tabulated", "lam": list(np.linspace(0.5, 1.2, 20)),
-              "phi": list(1e3 * (np.linspace(0.5, 1.2, 20) - 1.0) ** 2)}
-    scene = Scene.from_dict({"material": {"energy": convex}})
-    with pytest.raises(SceneError, match=r"^material\.energy: is convex"):
-        pf.run(scene)
+def test_convex_energy_is_allowed_but_its_travel_is_checked() -> None:
+    """A convex φ is the classic Janssen column (physics.md §5): no transformation, still a run."""
+    lam = np.linspace(0.5, 1.2, 20)
+    convex = {"model": "tabulated", "lam": list(lam), "phi": list(1e3 * (lam - 1.0) ** 2)}
+    scene = Scene.from_dict({"geometry": {"height": 0.02}, "material": {"energy": convex},
+                             "ram": {"velocity": 1e-3, "stroke": 0.005}})
+    validate_physics(scene)
+    with pytest.raises(SceneError, match=r"^ram\.stroke: .*lam_min = 0\.5"):
+        validate_physics(scene.replace({"ram.stroke": 0.0101}))
 
 
 def test_mesh_files_are_checked_through_the_scene(tmp_path: Path) -> None:

@@ -3,8 +3,8 @@ model is built (they need the energy's transformation, so they cannot live in th
 
 :func:`validate_physics` raises :class:`~phasefront.errors.SceneError` naming the key to change:
 
-- ``material.energy``: convex (no transformation), or not defined over the stretches the run
-  will reach: ``[min(λ_H, λ̄_end) − m, λ_top]`` with ``λ̄_end = 1 − d_end/L`` the mean stretch at
+- ``material.energy``: not defined over the stretches the run will reach (a convex φ — no
+  transformation, the classic Janssen column — is allowed; only its travel is checked): ``[min(λ_H, λ̄_end) − m, λ_top]`` with ``λ̄_end = 1 − d_end/L`` the mean stretch at
   the end of the ram's travel, the margin ``m = 0.1 (λ_L − λ_H)`` (the H branch is compressed a
   little beyond ``λ_H`` behind a moving front) and ``λ_top = 1`` for a relaxed start (``λ_L``
   for a Maxwell start);
@@ -81,8 +81,23 @@ def validate_physics(scene: Scene) -> None:
             raise SceneError("geometry.mesh", f"cannot use {path}: {exc}") from None
     energy = scene.material.energy
     lo_dom, hi_dom = (float(v) for v in energy.domain)
-    mx = _maxwell(scene)
     L = g.height
+    try:
+        mx = _maxwell(scene)
+    except SceneError as exc:
+        if "is convex" not in exc.detail:
+            raise
+        # A convex φ is a legitimate classic (Janssen) column with no transformation: only the
+        # travel can be checked, against the domain.
+        d_end = (scene.ram.stroke if scene.ram.mode == "velocity" else
+                 max(r[1] for r in scene.ram.history) if scene.ram.mode == "history" else None)
+        what = "ram.stroke" if scene.ram.mode == "velocity" else "ram.history"
+        if d_end is not None and d_end >= L * (1.0 - lo_dom):
+            raise SceneError(what, f"a ram travel of {d_end:.6g} m needs a mean stretch "
+                             f"1 − d/L = {1.0 - d_end / L:.6g}, at or below the lower end "
+                             f"lam_min = {lo_dom:.6g} of the energy's domain; allowed: "
+                             f"d < L (1 − lam_min) = {L * (1.0 - lo_dom):.6g} m") from None
+        return
     d_end, what = _travel(scene, mx)
     if what != "ram.pressure" and d_end >= L * (1.0 - lo_dom):
         raise SceneError(what, f"a ram travel of {d_end:.6g} m needs a mean stretch "
