@@ -308,7 +308,7 @@ def test_interrupted_right_after_a_rejected_step_resumes_exactly() -> None:
         def step(self, state, t, dt, control):  # type: ignore[no-untyped-def]
             return StepOutcome({"t": t, "dt": dt, "y": state["y"] + dt}, True, 1, "", 0.0)
 
-        def max_step(self, state):  # type: ignore[no-untyped-def]
+        def max_step(self, state, dt=math.inf):  # type: ignore[no-untyped-def]
             return math.inf
 
         def error_estimate(self, new, old, older):  # type: ignore[no-untyped-def]

@@ -51,7 +51,7 @@ class FakeModel:
                 raise RuntimeError("a bug")
         return StepOutcome({"t": t, "dt": dt, "y": y}, True, 1, "", 0.0)
 
-    def max_step(self, state: dict[str, Any]) -> float:
+    def max_step(self, state: dict[str, Any], dt: float = math.inf) -> float:
         return math.inf
 
     def error_estimate(self, new: dict[str, Any], old: dict[str, Any],
