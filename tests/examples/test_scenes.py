@@ -119,9 +119,6 @@ def test_2d_scene_builds_and_steps(name: str) -> None:
     assert out.rows[-1]["bottom_pressure"] < out.rows[-1]["ram_pressure"]  # friction
 
 
-@pytest.mark.xfail(strict=True, raises=KeyError,
-                   reason="simulate.run expects state['d'] and the full history row from the "
-                   "plane model (reported); remove this mark when pf.run drives 2D scenes")
 def test_2d_scene_runs_through_pf_run() -> None:
     scene = pf.Scene.from_toml(SCENES / "round_die.toml").replace(
         {"geometry.elements": 8, "geometry.lateral_elements": 4, "numerics.max_steps": 3,
@@ -129,7 +126,9 @@ def test_2d_scene_runs_through_pf_run() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         r = pf.run(scene, progress=False)
-    assert r.stop_reason == "max_steps"
+    assert r.stop_reason.startswith("max_steps")
+    assert r.stats["accepted"] == 3 and len(r.history["time"]) == 4
+    assert r.history["ram_pressure"][-1] > r.history["ram_pressure"][1]
 
 
 def test_lean_scene_loads_no_output_or_plot_libraries() -> None:

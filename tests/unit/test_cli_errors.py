@@ -91,8 +91,6 @@ def test_run_refuses_a_stroke_beyond_the_energy(tmp_path: Path,
     assert not out.exists()
 
 
-@pytest.mark.xfail(strict=True, reason="'phasefront validate' does not yet call "
-                   "phasefront.scenes.physics.validate_physics (checks against the energy)")
 def test_validate_refuses_a_stroke_beyond_the_energy(tmp_path: Path,
                                                       capsys: pytest.CaptureFixture[str]) -> None:
     text, key, fragment = PHYSICS

@@ -46,6 +46,9 @@ def run(args: argparse.Namespace) -> int:
     if args.scene is None:
         raise ValueError("give a SCENE.toml to validate, or --keys")
     scene = load_scene(args.scene)
+    from ..scenes import validate_physics
+
+    validate_physics(scene)  # the checks that need the energy's Maxwell data
     print(f"OK: {args.scene}")
     if not args.brief:
         print(scene.to_toml(), end="")

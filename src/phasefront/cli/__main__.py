@@ -1,0 +1,7 @@
+"""``python -m phasefront.cli``: the same as the ``phasefront`` console script."""
+
+import sys
+
+from . import main
+
+sys.exit(main())
