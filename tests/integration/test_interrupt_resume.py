@@ -350,3 +350,50 @@ def test_interrupted_right_after_a_rejected_step_resumes_exactly() -> None:
     _, reason = go(restored, part)
     assert reason == "completed"
     assert part.t == whole.t
+
+
+#: A small quasi-2D cell with plate friction (the 2D model reuses LU factors across steps; each
+#: accepted state records them, so a resumed run rebuilds the same factors).
+SCENE_2D = """\
+[geometry]
+kind = "cell"
+height = 0.05
+width = 0.02
+thickness = 0.0019
+elements = 24
+lateral_elements = 6
+
+[walls]
+plate_friction = 0.05
+
+[ram]
+velocity = 0.001
+
+[numerics]
+checkpoint_every = 10
+
+[output]
+vtk = true
+every = 0.4
+"""
+
+
+def test_2d_run_interrupted_and_resumed_ends_exactly(tmp_path: Path, cli: None) -> None:
+    """Ctrl-C in the middle of a 2D run, then --resume: bit-identical to the uninterrupted run."""
+    scene = tmp_path / "cell.toml"
+    scene.write_text(SCENE_2D)
+    ref = tmp_path / "reference"
+    proc = _start(scene, ref)
+    _, stderr = proc.communicate(timeout=200)
+    assert proc.returncode == 0, stderr
+    out = tmp_path / "run"
+    proc = _start(scene, out)
+    _wait_for_frames(out, proc, 3)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    _assert_valid_prefix(out, read_history(ref / "history.csv"))
+    proc = _start(scene, out, resume=True)
+    _, stderr = proc.communicate(timeout=200)
+    assert proc.returncode == 0, stderr
+    _assert_resumed_equals_reference(out, ref)

@@ -1,8 +1,7 @@
 """Command-line interface: ``phasefront <command> ...``.
 
 Each command module in :data:`COMMANDS` has ``register(subparsers)``, which adds its
-sub-parser and sets ``func(args) -> int``. ``sweep`` (``sweep_cmd``) is registered when that
-module exists. User errors — :class:`ValueError` (including
+sub-parser and sets ``func(args) -> int``. User errors — :class:`ValueError` (including
 :class:`~phasefront.errors.SceneError`) and :class:`FileNotFoundError` — print one line
 ``phasefront: error: ...`` to stderr and exit with status 2; Python warnings print as
 ``phasefront: warning: ...``; the ``phasefront`` logger (nucleation events, the stop reason)
@@ -24,9 +23,8 @@ from typing import Any
 __all__ = ["main", "build_parser", "COMMANDS", "command_modules"]
 
 #: Command modules (in this package), each with ``register(subparsers)``, in ``--help`` order.
-COMMANDS: list[str] = ["run_cmd", "validate_cmd", "render_cmd", "maxwell_cmd", "demo_cmd"]
-#: Optional command modules, registered only when present.
-OPTIONAL_COMMANDS: list[str] = ["sweep_cmd"]
+COMMANDS: list[str] = ["run_cmd", "validate_cmd", "render_cmd", "maxwell_cmd", "sweep_cmd",
+                        "demo_cmd"]
 
 EPILOG = """\
 examples:
@@ -41,9 +39,8 @@ examples:
 
 
 def command_modules() -> list[str]:
-    """The command modules to register: :data:`COMMANDS` plus the optional ones present."""
-    extra = [m for m in OPTIONAL_COMMANDS if importlib.util.find_spec(f"{__name__}.{m}") is not None]
-    return COMMANDS[:-1] + extra + COMMANDS[-1:]
+    """The command modules to register, in ``--help`` order."""
+    return list(COMMANDS)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -146,6 +146,12 @@ class PlaneModel:
                                                 ndof=3 * self.mesh.n_nodes)
         self._factored: str | None = None  # constraint kind of the current factors
         self._stale = False  # the current factors failed to contract: refactorise
+        # Which factorisation is loaded (ids are unique in this process); every accepted state
+        # records the inputs of the factors it ends with, so a resumed run rebuilds them and
+        # continues bit-for-bit (see _sync_factors).
+        self._factor_id = -1
+        self._next_factor_id = 0
+        self._factor_record: dict[str, Any] | None = None
         self.profile = StepProfile()
         lo, hi = stored.domain
         self._domain = (lo, hi)
@@ -407,6 +413,44 @@ class PlaneModel:
             u[self.ram_nodes, 0] = 0.0
         return u
 
+    def _sync_factors(self, state: State) -> None:
+        """Make the loaded factorisation a function of ``state`` alone.
+
+        Modified Newton reuses factors across steps, so the iterates depend on which factors
+        are loaded. A state without a record (the initial one) starts from none; a state with
+        one gets exactly the factors it recorded — rebuilt from the recorded inputs when the
+        loaded ones differ (after a resume, or after a failed attempt refactorised). This costs
+        one refactorisation per such retry and makes runs and resumed runs identical.
+        """
+        rec_id = state.get("factor_id")
+        if rec_id is None:
+            self._factored, self._stale, self._factor_id = None, False, -1
+            return
+        rec_id = int(rec_id)
+        self._stale = bool(state["factor_stale"])
+        if self._factored is not None and self._factor_id == rec_id:
+            return
+        kind = str(state["factor_kind"])
+        fixed, _, entry_mask = self._constraints(kind)
+        tan = self._assemble(state["factor_u"], state["factor_theta"], state["factor_J_star"],
+                             state["factor_u_n"], float(state["factor_dt"]), True,
+                             float(state["factor_eps_v"]),
+                             float(state["factor_p_ram"]) if state["factor_has_p_ram"] else None,
+                             state.get("factor_J_s"), float(state["factor_dt_eff"]))
+        self._factorize(tan[1], fixed, entry_mask, kind)
+        self._factor_id = rec_id
+        self._next_factor_id = max(self._next_factor_id, rec_id + 1)
+
+    def _factor_keys(self) -> dict[str, Any]:
+        """State entries recording the loaded factorisation (for :meth:`_sync_factors`)."""
+        rec = self._factor_record
+        if rec is None or self._factored is None:
+            return {}
+        out = {f"factor_{k}": v for k, v in rec.items() if v is not None}
+        out["factor_id"] = float(self._factor_id)
+        out["factor_stale"] = float(self._stale)
+        return out
+
     def _factorize(self, data: FloatArray, fixed: IntArray, entry_mask: NDArray[np.bool_],
                    kind: str) -> None:
         data = data.copy()
@@ -418,6 +462,8 @@ class PlaneModel:
         self.profile.factor_time += time.perf_counter() - t0
         self.profile.factorisations += 1
         self._factored = kind
+        self._factor_id = self._next_factor_id
+        self._next_factor_id += 1
 
     def _solve(self, r: FloatArray, fixed: IntArray) -> FloatArray:
         rhs = -r
@@ -442,6 +488,7 @@ class PlaneModel:
         if kind not in ("displacement", "pressure"):
             raise ValueError(f"control.kind must be displacement or pressure, got {kind!r}")
         fixed, free, entry_mask = self._constraints(kind)
+        self._sync_factors(state)
         u_n, th_n = state["u"], state["theta"]
         J_star, dt_eff = self.history_point(state, dt)
         J_s = state.get("J_s")
@@ -476,6 +523,11 @@ class PlaneModel:
                     return StepOutcome(None, False, it, "domain", norm)
                 try:
                     self._factorize(tan[1], fixed, entry_mask, kind)
+                    self._factor_record = {
+                        "u": u.copy(), "theta": theta.copy(), "J_star": J_star, "u_n": u_n,
+                        "dt": float(dt), "eps_v": float(eps_v), "dt_eff": float(dt_eff),
+                        "p_ram": 0.0 if p_ram is None else float(p_ram),
+                        "has_p_ram": 0.0 if p_ram is None else 1.0, "J_s": J_s, "kind": kind}
                 except Exception:  # singular or solver failure: cut the step
                     self._factored = None
                     self.profile.newton_failures.append((t, "singular"))
@@ -522,6 +574,7 @@ class PlaneModel:
             self.profile.newton_failures.append((t, "newton"))
             return StepOutcome(None, False, it, "newton", norm)
         new = self._new_state(state, t, dt, u, theta, r, aux, kind, control, J_star, dt_eff)
+        new.update(self._factor_keys())
         new["iterations"] = it
         return StepOutcome(new, True, it, "", norm)
 
