@@ -8,6 +8,8 @@ Run: ``python benchmarks/bench_maxwell.py``.
 
 from __future__ import annotations
 
+from common import cpu_model as _cpu  # first: it pins BLAS threads before numpy loads
+
 import json
 import platform
 import statistics
@@ -28,16 +30,6 @@ def _median_time(f, repeat: int) -> float:  # type: ignore[no-untyped-def]
         f()
         times.append(time.perf_counter() - t)
     return statistics.median(times)
-
-
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def main() -> dict:

@@ -11,6 +11,8 @@ on a shared or CPU-quota-limited machine two workers cannot beat the available c
 
 from __future__ import annotations
 
+from common import cpu_model as _cpu  # first: it pins BLAS threads before numpy loads
+
 import argparse
 import multiprocessing
 import os
@@ -25,16 +27,6 @@ import numpy as np
 import phasefront as pf
 from phasefront.energy import RingBuckling
 from phasefront.sweeps import maxwell_map, sweep
-
-
-def _cpu() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def _available_cpus(seconds: float = 0.5) -> float:

@@ -37,7 +37,8 @@ __all__ = ["ROOT", "RESULTS", "machine", "machine_line", "median_time", "save_js
            "table", "quiet", "loglog_plot"]
 
 
-def _cpu_model() -> str:
+def cpu_model() -> str:
+    """The CPU model name from /proc/cpuinfo (or the platform's processor string)."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
@@ -54,7 +55,7 @@ def machine() -> dict[str, Any]:
     info: dict[str, Any] = {
         "platform": platform.platform(),
         "python": platform.python_version(),
-        "cpu": _cpu_model(),
+        "cpu": cpu_model(),
         "cores": os.cpu_count(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,

@@ -41,13 +41,11 @@ class RamVelocity:
 
 
 @dataclass(frozen=True)
-class RamHistory:
-    """Piecewise-linear ram displacement ``d(t) = d0 + table(t)`` through ``times`` (s) and
-    ``values`` (m, relative to the initial state, whose own displacement from λ = 1 is ``d0``)."""
+class _PiecewiseLinear:
+    """A table ``[[t, value], ...]``: the run ends at its last time; its times are breakpoints."""
 
     times: tuple[float, ...]
     values: tuple[float, ...]
-    d0: float = 0.0
 
     @property
     def end_time(self) -> float:
@@ -56,6 +54,14 @@ class RamHistory:
     @property
     def breakpoints(self) -> tuple[float, ...]:
         return tuple(self.times[1:])
+
+
+@dataclass(frozen=True)
+class RamHistory(_PiecewiseLinear):
+    """Piecewise-linear ram displacement ``d(t) = d0 + table(t)`` through ``times`` (s) and
+    ``values`` (m, relative to the initial state, whose own displacement from λ = 1 is ``d0``)."""
+
+    d0: float = 0.0
 
     def control(self, t: float) -> Control:
         d, rate = _interp(t, self.times, self.values)
@@ -63,19 +69,8 @@ class RamHistory:
 
 
 @dataclass(frozen=True)
-class RamPressure:
+class RamPressure(_PiecewiseLinear):
     """Prescribed ram pressure: piecewise linear through ``times`` (s), ``values`` (Pa)."""
-
-    times: tuple[float, ...]
-    values: tuple[float, ...]
-
-    @property
-    def end_time(self) -> float:
-        return self.times[-1]
-
-    @property
-    def breakpoints(self) -> tuple[float, ...]:
-        return tuple(self.times[1:])
 
     def control(self, t: float) -> Control:
         return Control("pressure", *_interp(t, self.times, self.values))
