@@ -374,6 +374,8 @@ class PlaneModel:
                         "wall_friction_work": 0.0, "resistance_dissipation": 0.0, "iterations": 0}
         if self.mat.p_f > 0:
             state["J_s"] = J + (self.mat.resistance_stretch if init.state == "maxwell" else 0.0)
+        if self.c_plate > 0 or self.mu_wall > 0:
+            state["u_w"] = u.copy()  # friction anchors: nothing mobilised at t = 0
         if init.state == "maxwell":
             r, _, aux = self._assemble(u, theta, J, u, 1.0, False, 1.0, None, state.get("J_s"))
             p = self._pressures(r, "displacement", None)
@@ -504,8 +506,13 @@ class PlaneModel:
         max_it = int(num.max_newton)
         tol = float(num.newton_tol)
 
+        # Friction slips are measured from the anchors u_w (elastic regularisation, as in the
+        # column): full friction once a point has slid by a few s, at any step size.
+        u_anchor = state.get("u_w", u_n)
+
         def assemble(uu: FloatArray, tt: FloatArray, tangent: bool) -> Any:
-            return self._assemble(uu, tt, J_star, u_n, dt, tangent, eps_v, p_ram, J_s, dt_eff)
+            return self._assemble(uu, tt, J_star, u_anchor, dt, tangent, eps_v, p_ram, J_s,
+                                  dt_eff, u_old=u_n)
 
         res = assemble(u, theta, False)
         if res is None:
@@ -524,7 +531,7 @@ class PlaneModel:
                 try:
                     self._factorize(tan[1], fixed, entry_mask, kind)
                     self._factor_record = {
-                        "u": u.copy(), "theta": theta.copy(), "J_star": J_star, "u_n": u_n,
+                        "u": u.copy(), "theta": theta.copy(), "J_star": J_star, "u_n": u_anchor,
                         "dt": float(dt), "eps_v": float(eps_v), "dt_eff": float(dt_eff),
                         "p_ram": 0.0 if p_ram is None else float(p_ram),
                         "has_p_ram": 0.0 if p_ram is None else 1.0, "J_s": J_s, "kind": kind}
@@ -771,8 +778,8 @@ class PlaneModel:
 
     def _assemble(self, u: FloatArray, theta: FloatArray, J_n: FloatArray, u_n: FloatArray,
                   dt: float, tangent: bool, eps_v: float = 1.0, p_ram: float | None = None,
-                  J_s: FloatArray | None = None, dt_visc: float | None = None
-                  ) -> tuple[FloatArray, FloatArray, dict[str, Any]] | None:
+                  J_s: FloatArray | None = None, dt_visc: float | None = None,
+                  u_old: FloatArray | None = None) -> tuple[FloatArray, FloatArray, dict[str, Any]] | None:
         """Residual (and CSR data of the tangent) at ``(u, θ)``; ``None`` outside the domain.
 
         ``J_n`` and ``dt_visc`` (default ``dt``) define the viscous rate ``(J − J_n)/dt_visc``
@@ -820,7 +827,8 @@ class PlaneModel:
             coef = w * cp * tau
             r_u[:, :nn] += (coef * g[..., 0]) @ geo.N
             r_u[:, nn:] += (coef * g[..., 1]) @ geo.N
-            aux["plate_power"] = (coef[..., None] * g * vq).sum()
+            v_true = vq if u_old is None else np.einsum("qa,eac->eqc", geo.N, (u - u_old)[c]) / dt
+            aux["plate_power"] = (coef[..., None] * g * v_true).sum()
             if tangent:
                 dtau = -(A[..., 2, :] * F[..., 2, None] + A[..., 3, :] * F[..., 3, None])
                 dtau[..., 2] -= P[..., 2]
@@ -856,7 +864,8 @@ class PlaneModel:
             vy = (u[wn, 1] - u_n[wn, 1]) / dt
             gy = sgn(vy, eps_v)
             r[n + wn] += self.mu_wall * N * gy
-            aux["wall_power"] = float((self.mu_wall * N * gy * vy).sum())
+            vy_true = vy if u_old is None else (u[wn, 1] - u_old[wn, 1]) / dt
+            aux["wall_power"] = float((self.mu_wall * N * gy * vy_true).sum())
             if tangent:
                 coeff = self.mu_wall * gy * (-nx)
                 data[self._wall_seg_y] += coeff[self._wall_seg_owner] * data[self._wall_seg_x]
@@ -891,6 +900,12 @@ class PlaneModel:
             extra["J_s"] = J + wres * g
         if "J_prev" in old:
             extra["J_prev2"] = old["J_prev"]
+        if "u_w" in old:  # anchors follow once the slip exceeds 30 s (|g| > 0.9994)
+            w_slip = u - old["u_w"]
+            norm = np.sqrt((w_slip * w_slip).sum(axis=1))
+            cap = 30.0 * self.slip
+            scale = np.where(norm > cap, cap / np.maximum(norm, 1e-300), 1.0)
+            extra["u_w"] = u - w_slip * scale[:, None]
         plate = float(aux.get("plate_power", 0.0)) * dt / self.area
         wall = float(aux.get("wall_power", 0.0)) * dt / self.area
         work = 0.5 * (p_top + old["ram_pressure"]) * (d - old["d"])
