@@ -13,7 +13,8 @@ The backward-Euler step from ``t_n`` to ``t = t_n + Δt`` minimises over ``(u, �
   elastically exactly as the 1D column does (:mod:`phasefront.column.local`): a slider of
   stretch ``J_s`` (internal variable per quadrature point) behind a spring of stiffness
   ``p_f/w``: resistance ``r = p_f g(x)``, ``x = (J_s − J)/w``, ``g`` a C¹-rounded clip to
-  ``[0, 1]``, potential ``p_f w Γ(x)`` (``Γ' = g``); after a step ``J_s ← J + w g``
+  ``[b, 1]`` (``b = −χ(J_n)``: inside the rearrangement range the reverse transformation is
+  resisted too, as in the column), potential ``p_f w Γ(x)`` (``Γ' = g``); after a step ``J_s ← J + w g``
   (``w`` = ``numerics.resistance_stretch``),
 - ``θ`` the micromorphic stretch with penalty ``H_θ`` (Pa) and capillarity ``κ`` (Pa·m²),
 - ``W_s = G/2 (I₁ J^{−β} − m)`` the isochoric shear energy: plane ``I₁ = tr C`` (2×2),
@@ -31,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..column.local import rounded_clip
+from ..column.local import clip_between
 from ..energy import Energy
 
 __all__ = ["Material2D", "PointResponse", "jacobian", "point_response"]
@@ -91,7 +92,8 @@ def jacobian(F: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
 
 def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: FloatArray,
                    dt: float, xi_shift: FloatArray | float = 0.0,
-                   want_tangent: bool = True, J_s: FloatArray | None = None) -> PointResponse:
+                   want_tangent: bool = True, J_s: FloatArray | None = None,
+                   lower: FloatArray | float = 0.0) -> PointResponse:
     """Evaluate ``ψ_v + W_s``, ``P``, ``A`` at the quadrature points.
 
     Parameters
@@ -108,6 +110,9 @@ def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: Float
         ``a ξ(X)`` at the quadrature points, Pa.
     J_s
         Slider stretch of the frictional resistance ``(ne, nq)`` (``None``: no resistance).
+    lower
+        Lower bound ``b = −χ(J_n)`` of the resistance in units of ``p_f`` (the column's
+        rearrangement window: the reverse transformation is resisted too; 0: compaction only).
     """
     J, cof, HJ = jacobian(F)
     rate = (J - J_n) / dt
@@ -120,7 +125,7 @@ def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: Float
     energy = (phi - xi_shift * (J - 1) + 0.5 * eta * dt * rate**2 + 0.5 * H * (theta - J) ** 2)
     if mat.p_f > 0 and J_s is not None:
         w = mat.resistance_stretch
-        G_, g, dg = rounded_clip((J_s - J) / w)
+        G_, g, dg = clip_between((J_s - J) / w, lower)
         s = s - mat.p_f * g
         k = k + (mat.p_f / w) * dg
         energy = energy + mat.p_f * w * G_

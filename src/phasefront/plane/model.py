@@ -415,6 +415,16 @@ class PlaneModel:
             u[self.ram_nodes, 0] = 0.0
         return u
 
+    def _resistance_lower(self, J_n: FloatArray) -> FloatArray | float:
+        """``b = −χ(J_n)``: the resistance also opposes expansion inside (λ_H, λ_L) (see
+        :mod:`phasefront.column.local`); 0 without a resistance or a transformation."""
+        mx = getattr(self, "mx", None)
+        if self.mat.p_f <= 0 or mx is None or not np.isfinite(mx.lam_L):
+            return 0.0
+        from ..column.local import rearrangement_window
+
+        return -rearrangement_window(J_n, float(mx.lam_H), float(mx.lam_L))
+
     def _sync_factors(self, state: State) -> None:
         """Make the loaded factorisation a function of ``state`` alone.
 
@@ -438,7 +448,8 @@ class PlaneModel:
                              state["factor_u_n"], float(state["factor_dt"]), True,
                              float(state["factor_eps_v"]),
                              float(state["factor_p_ram"]) if state["factor_has_p_ram"] else None,
-                             state.get("factor_J_s"), float(state["factor_dt_eff"]))
+                             state.get("factor_J_s"), float(state["factor_dt_eff"]),
+                             lower=state.get("factor_lower", 0.0))
         self._factorize(tan[1], fixed, entry_mask, kind)
         self._factor_id = rec_id
         self._next_factor_id = max(self._next_factor_id, rec_id + 1)
@@ -509,10 +520,11 @@ class PlaneModel:
         # Friction slips are measured from the anchors u_w (elastic regularisation, as in the
         # column): full friction once a point has slid by a few s, at any step size.
         u_anchor = state.get("u_w", u_n)
+        lower = self._resistance_lower(state["J"])
 
         def assemble(uu: FloatArray, tt: FloatArray, tangent: bool) -> Any:
             return self._assemble(uu, tt, J_star, u_anchor, dt, tangent, eps_v, p_ram, J_s,
-                                  dt_eff, u_old=u_n)
+                                  dt_eff, u_old=u_n, lower=lower)
 
         res = assemble(u, theta, False)
         if res is None:
@@ -534,7 +546,8 @@ class PlaneModel:
                         "u": u.copy(), "theta": theta.copy(), "J_star": J_star, "u_n": u_anchor,
                         "dt": float(dt), "eps_v": float(eps_v), "dt_eff": float(dt_eff),
                         "p_ram": 0.0 if p_ram is None else float(p_ram),
-                        "has_p_ram": 0.0 if p_ram is None else 1.0, "J_s": J_s, "kind": kind}
+                        "has_p_ram": 0.0 if p_ram is None else 1.0, "J_s": J_s, "kind": kind,
+                        "lower": lower}
                 except Exception:  # singular or solver failure: cut the step
                     self._factored = None
                     self.profile.newton_failures.append((t, "singular"))
@@ -779,7 +792,7 @@ class PlaneModel:
     def _assemble(self, u: FloatArray, theta: FloatArray, J_n: FloatArray, u_n: FloatArray,
                   dt: float, tangent: bool, eps_v: float = 1.0, p_ram: float | None = None,
                   J_s: FloatArray | None = None, dt_visc: float | None = None,
-                  u_old: FloatArray | None = None) -> tuple[FloatArray, FloatArray, dict[str, Any]] | None:
+                  u_old: FloatArray | None = None, lower: FloatArray | float = 0.0) -> tuple[FloatArray, FloatArray, dict[str, Any]] | None:
         """Residual (and CSR data of the tangent) at ``(u, θ)``; ``None`` outside the domain.
 
         ``J_n`` and ``dt_visc`` (default ``dt``) define the viscous rate ``(J − J_n)/dt_visc``
@@ -802,7 +815,7 @@ class PlaneModel:
         the = theta[c]
         tq = the @ geo.N.T
         resp = point_response(mat, F, tq, J_n, dt if dt_visc is None else dt_visc, self.xi_shift,
-                              want_tangent=tangent, J_s=J_s)
+                              want_tangent=tangent, J_s=J_s, lower=lower)
         if not np.all(np.isfinite(resp.s)):
             return None
         w = geo.w
@@ -893,9 +906,9 @@ class PlaneModel:
         extra: dict[str, Any] = {}
         if self.mat.p_f > 0 and old.get("J_s") is not None:
             wres = self.mat.resistance_stretch
-            from ..column.local import rounded_clip
+            from ..column.local import clip_between
 
-            g = rounded_clip((old["J_s"] - J) / wres)[1]
+            g = clip_between((old["J_s"] - J) / wres, self._resistance_lower(J_n))[1]
             fric = float((geo.w * self.mat.p_f * g * (-dJ)).sum()) / self.area
             extra["J_s"] = J + wres * g
         if "J_prev" in old:
