@@ -123,3 +123,40 @@ def test_warnings_for_convexifying_shear_and_under_resolution() -> None:
     with pytest.warns(UserWarning, match="under-resolved"):
         m = PlaneModel(_scene("cell"))
     assert m.delta == pytest.approx(5.64e-3, rel=0.01) and m.maxwell.lam_L is not None
+
+
+@pytest.mark.parametrize("solver", ["splu", "auto"])
+def test_steps_from_a_checkpointed_state_repeat_bit_for_bit(tmp_path, solver: str) -> None:
+    """A fresh model (a resumed run) stepping from a state read back from a checkpoint takes
+    exactly the steps of the model that produced it — including steps that only reuse the
+    recorded factorisation (they must record it again for the step after)."""
+    from phasefront.io.checkpoint import load_checkpoint, save_checkpoint
+
+    scene = Scene.from_dict({
+        "geometry": {"kind": "cell", "height": 0.05, "width": 0.02, "thickness": 0.0019,
+                     "elements": 24, "lateral_elements": 6},
+        "walls": {"plate_friction": 0.05}, "ram": {"velocity": 1e-3}})
+    v, dt = 1e-3, 0.05
+    ref = PlaneModel(scene, linear_solver=solver)
+    states = [ref.initial_state()]
+    for _ in range(12):  # fixed Δt: the times are bit-identical too
+        t = states[-1]["t"] + dt
+        out = ref.step(states[-1], t, dt, Control("displacement", v * t, v))
+        assert out.converged
+        states.append(out.state)
+    reused = 0
+    for k in range(1, 11):
+        save_checkpoint(tmp_path / "c.npz", {n: x for n, x in states[k].items() if x is not None})
+        st, _ = load_checkpoint(tmp_path / "c.npz")
+        fresh = PlaneModel(scene, linear_solver=solver)
+        for j in range(k, 12):
+            t = st["t"] + dt
+            f0 = fresh.profile.factorisations
+            out = fresh.step(st, t, dt, Control("displacement", v * t, v))
+            if j == k:  # only the rebuild of the recorded factors: a reuse-only step
+                    reused += int(fresh.profile.factorisations - f0 == 1)
+            st = out.state
+            assert "factor_id" in st, (k, j)  # the loaded factors stay recorded
+            assert np.array_equal(st["u"], states[j + 1]["u"]), (k, j)
+            assert np.array_equal(st["theta"], states[j + 1]["theta"]), (k, j)
+    assert reused > 0  # some first steps after a reload only reused factors: the case tested

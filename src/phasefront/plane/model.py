@@ -453,6 +453,10 @@ class PlaneModel:
         self._factorize(tan[1], fixed, entry_mask, kind)
         self._factor_id = rec_id
         self._next_factor_id = max(self._next_factor_id, rec_id + 1)
+        # ... and the record itself, so a step that only reuses these factors records them too
+        self._factor_record = {k[len("factor_"):]: v for k, v in state.items()
+                               if k.startswith("factor_") and k not in ("factor_id", "factor_stale")}
+        self._factor_record.setdefault("J_s", None)
 
     def _factor_keys(self) -> dict[str, Any]:
         """State entries recording the loaded factorisation (for :meth:`_sync_factors`)."""
@@ -534,6 +538,7 @@ class PlaneModel:
         it = 0
         converged = norm <= tol
         fresh = False
+        reuse = True
         while not converged and it < max_it:
             it += 1
             if self._factored != kind or self._stale:
@@ -568,6 +573,7 @@ class PlaneModel:
                 else:
                     self._stale = True
                     self.profile.reuses_rejected += 1
+                    reuse = False  # not again in this step: the chord is not contracting here
                     continue
             else:
                 alpha, accepted = 1.0, False
@@ -585,7 +591,8 @@ class PlaneModel:
                     self.profile.newton_failures.append((t, "line_search"))
                     return StepOutcome(None, False, it, "line_search", norm)
                 u, theta = ut, tht
-                fresh = False  # the next iteration reuses these factors
+                fresh = False  # the next iteration reuses these factors, unless reuse failed
+                self._stale = not reuse
             r, _, aux = trial
             norm = nt
             converged = norm <= tol
@@ -593,6 +600,7 @@ class PlaneModel:
             self._stale = True
             self.profile.newton_failures.append((t, "newton"))
             return StepOutcome(None, False, it, "newton", norm)
+        self._stale = False  # the last factors are the newest tangent: the next step may reuse
         new = self._new_state(state, t, dt, u, theta, r, aux, kind, control, J_star, dt_eff)
         new.update(self._factor_keys())
         new["iterations"] = it
