@@ -45,8 +45,8 @@ def test_run_writes_readable_frames_and_history(kind: str, tmp_path: Path) -> No
     assert h["alpha"][-1] > h["alpha"][0]
     assert h["bottom_pressure"][-1] < h["ram_pressure"][-1]
     assert np.max(h["mass_error"]) < 1e-9
-    # the energy budget is recorded (its closure is not asserted here: see the report — a few
-    # per cent of the ram work are unaccounted for in the frictionless cell, under study)
+    # the energy budget is recorded; its closure is tested in test_plane_energy.py on a mesh
+    # that resolves the interface (this one does not: a few per cent stay unaccounted for)
     assert h["ram_work"][-1] > 0 and h["viscous_dissipation"][-1] > 0
     frames = read_pvd(tmp_path / "frames.pvd")
     times = [t for t, _ in frames]
