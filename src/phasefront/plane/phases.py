@@ -4,14 +4,12 @@ In uniaxial strain (``F = diag(1, λ[, 1])``, the laterally uniform state of a s
 the isochoric shear term adds ``W_s = G/2 (1 − λ)²/λ`` (plane) or
 ``G/2 ((2 + λ²) λ^{−2/3} − 3)`` (axisymmetric) to the stored energy, so a 2D run reduces to
 the 1D column with ``φ_1`` (equal to φ when ``G = 0``). This module finds ``λ_L > λ_H`` and
-``p_t`` of ``φ_1`` (lower convex hull on a fine grid, polished by Newton on the common-tangent
-equations) — used for the phase threshold ``(λ_L + λ_H)/2``, the Maxwell initial state and
+``p_t`` of ``φ_1`` (with :mod:`phasefront.common_tangent`) — used for the phase threshold ``(λ_L + λ_H)/2``, the Maxwell initial state and
 scales.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -87,60 +85,15 @@ def critical_shear_modulus(energy: Energy, axisymmetric: bool, n: int = 4001) ->
     return float(np.max(-d2[neg] / _d2ws_unit(lam[neg], axisymmetric)))
 
 
-def maxwell_data(energy: Energy, n: int = 20001) -> MaxwellData:
-    """Widest common tangent of ``energy`` on its domain ∩ (0, 1.2]; ``None``s when convex."""
+def maxwell_data(energy: Energy) -> MaxwellData:
+    """Maxwell data of ``energy`` on its domain ∩ (0, 1.2] (:func:`phasefront.common_tangent.maxwell`:
+    the first transformation met in compaction); ``None`` values when it is convex there."""
+    from ..common_tangent import maxwell
+    from ..errors import NoTransformation
+
     lo, hi = energy.domain
-    hi = min(hi, 1.2)
-    lam = np.linspace(lo, hi, n)[1:-1]
-    with np.errstate(all="ignore"):
-        phi = energy.phi(lam)
-    ok = np.isfinite(phi)
-    lam, phi = lam[ok], phi[ok]
-    hull = _lower_hull(lam, phi)
-    gaps = np.diff(hull)
-    j = int(np.argmax(gaps))
-    if gaps[j] <= 3:
+    try:
+        r = maxwell(energy, within=(lo, min(hi, 1.2)))
+    except NoTransformation:
         return MaxwellData(None, None, None)
-    a, b = lam[hull[j]], lam[hull[j + 1]]  # λ_H, λ_L
-    a, b = _polish(energy.phi, energy.dphi, energy.d2phi, a, b)
-    p_t = -float((energy.phi(b) - energy.phi(a)) / (b - a))
-    return MaxwellData(float(b), float(a), p_t)
-
-
-def _lower_hull(x: FloatArray, y: FloatArray) -> NDArray[np.int64]:
-    """Indices of the lower convex hull of points sorted by ``x`` (monotone chain)."""
-    out: list[int] = []
-    for i in range(len(x)):
-        while len(out) >= 2:
-            i0, i1 = out[-2], out[-1]
-            cross = (x[i1] - x[i0]) * (y[i] - y[i0]) - (y[i1] - y[i0]) * (x[i] - x[i0])
-            if cross <= 0:
-                out.pop()
-            else:
-                break
-        out.append(i)
-    return np.asarray(out, dtype=np.int64)
-
-
-Fn = Callable[[FloatArray], FloatArray]
-
-
-def _polish(phi: Fn, dphi: Fn, d2phi: Fn, a: float, b: float) -> tuple[float, float]:
-    """Newton on ``φ'(a) = φ'(b)``, ``φ(b) − φ(a) = φ'(a)(b − a)``; falls back to the hull."""
-    x = np.array([a, b], dtype=float)
-    for _ in range(30):
-        fa, fb = float(phi(np.array(x[0]))), float(phi(np.array(x[1])))
-        ga, gb = float(dphi(np.array(x[0]))), float(dphi(np.array(x[1])))
-        ha, hb = float(d2phi(np.array(x[0]))), float(d2phi(np.array(x[1])))
-        r = np.array([ga - gb, fb - fa - ga * (x[1] - x[0])])
-        Jm = np.array([[ha, -hb], [-ha * (x[1] - x[0]), gb - ga]])
-        try:
-            dx = np.linalg.solve(Jm, -r)
-        except np.linalg.LinAlgError:
-            break
-        x = x + dx
-        if not np.all(np.isfinite(x)) or abs(x[1] - b) > 0.5 * (b - a) or abs(x[0] - a) > 0.5 * (b - a):
-            return a, b
-        if np.max(np.abs(dx)) < 1e-14:
-            break
-    return float(x[0]), float(x[1])
+    return MaxwellData(float(r.lam_L), float(r.lam_H), float(r.p_t))
