@@ -1,9 +1,12 @@
 """Benchmark of the 2D cell model: assembly and linear-solver cost vs mesh size, and a full run.
 
-Usage: ``python benchmarks/bench_plane.py [--sizes 50 100 200] [--run 100] [--orderings]``.
-Prints, per size ``n × n``: dofs, assembly time (residual + tangent), solve time per ordering,
-peak RSS; with ``--run N`` a whole default-scene stroke at ``N × N`` with the minimal adaptive
-loop (:mod:`phasefront.plane.march`), its wall time, steps, Newton iterations and profile.
+Usage: ``python benchmarks/bench_plane.py [--sizes 50 100 200] [--run 100] [--paper 100]
+[--orderings]``. Prints, per size ``n × n``: dofs, assembly time (residual + tangent), solve time
+per ordering, peak RSS; with ``--run N`` a whole default-scene stroke at ``N × N`` with the
+minimal adaptive loop (:mod:`phasefront.plane.march`), its wall time, steps, Newton iterations
+and profile; with ``--paper N`` the shipped ``scenes/paper_cell.toml`` (plates, side walls,
+heterogeneity) through its whole stroke with :func:`phasefront.run` at ``N × N`` elements — the
+speed target's scene.
 """
 
 from __future__ import annotations
@@ -78,11 +81,34 @@ def full_run(n: int, rtol: float, G: float | None) -> None:
           f"alpha={last['alpha']:.3f} rss={rss_mb():.0f}MB  (iterations logged every 10th: {its})")
 
 
+def paper_run(n: int) -> None:
+    import tomllib
+    import warnings
+    from pathlib import Path
+
+    import phasefront as pf
+
+    path = Path(__file__).resolve().parents[1] / "scenes" / "paper_cell.toml"
+    d = tomllib.loads(path.read_text())
+    d["geometry"].update(elements=n, lateral_elements=n)
+    d["output"] = {}  # no files: the solver's time only
+    t0 = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # coarse N under-resolves the interface
+        r = pf.run(d, progress=False)
+    wall = time.perf_counter() - t0
+    h = r.history
+    print(f"paper cell n={n}: wall={wall:.1f}s completed={r.completed} steps={len(h['time']) - 1} "
+          f"newton={int(h['newton_iterations'].sum())} (median {np.median(h['newton_iterations']):.0f}) "
+          f"alpha={h['alpha'][-1]:.3f} p_ram={h['ram_pressure'][-1]:.0f} rss={rss_mb():.0f}MB", flush=True)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", type=int, nargs="*", default=[50, 100, 200])
     ap.add_argument("--orderings", nargs="*", default=["pardiso", "COLAMD"])
     ap.add_argument("--run", type=int, default=0)
+    ap.add_argument("--paper", type=int, default=0, help="scenes/paper_cell.toml at N × N")
     ap.add_argument("--rtol", type=float, default=2e-3)
     ap.add_argument("--G", type=float, default=None, help="material.shear_modulus, Pa")
     a = ap.parse_args()
@@ -91,3 +117,5 @@ if __name__ == "__main__":
         kernel_costs(n, a.orderings)
     if a.run:
         full_run(a.run, a.rtol, a.G)
+    if a.paper:
+        paper_run(a.paper)

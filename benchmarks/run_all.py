@@ -147,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     status["bench_maxwell.py"] = _run("bench_maxwell.py", [])
     status["bench_column.py"] = _run("bench_column.py", q)
     status["bench_plane.py"] = _run("bench_plane.py", ["--sizes", "50"] if args.quick
-                                    else ["--sizes", "50", "100", "200", "--run", "50"])
+                                    else ["--sizes", "50", "100", "200", "--run", "50", "--paper", "100"])
     status["bench_sweep.py"] = _run("bench_sweep.py", ["--points", "4"] if args.quick else [])
     status["bench_stress.py"] = _run("bench_stress.py", q)
     text = summary_table(args.quick)
