@@ -15,7 +15,9 @@ from phasefront.scenes import Scene
 from phasefront.stepping.model import Control
 
 # These tiny meshes do not resolve the interface; the warning is tested on its own below.
-pytestmark = pytest.mark.filterwarnings("ignore:geometry.elements:UserWarning")
+pytestmark = [pytest.mark.filterwarnings("ignore:geometry.elements:UserWarning"),
+              # uniform frictionless scenes are incidental here (tested in test_scene_validation)
+              pytest.mark.filterwarnings("ignore:no nucleation site:UserWarning")]
 
 
 def _scene(kind: str, **walls: object) -> Scene:

@@ -225,3 +225,28 @@ def test_run_refuses_non_scenes() -> None:
         pf.run(42)  # type: ignore[arg-type]
     with pytest.raises(SceneError, match=r"^material\.viscosty: .*'viscosity'"):
         pf.run({"material": {"viscosty": 1.0}})
+
+
+@pytest.mark.parametrize("overrides, warns", [
+    ({"geometry": {"kind": "column"}}, True),
+    ({"geometry": {"kind": "column"}, "heterogeneity": {"amplitude": 5.0}}, False),
+    ({"geometry": {"kind": "column", "diameter": 0.05}, "walls": {"friction": 0.1}}, False),
+    ({"geometry": {"kind": "column"}, "initial": {"state": "maxwell", "seed": 0.01}}, False),
+    ({"geometry": {"kind": "column"}, "ram": {"pressure": 3000.0, "duration": 1.0}}, False),
+    ({"geometry": {"kind": "cell", "width": 0.02, "thickness": 0.002}}, True),
+    ({"geometry": {"kind": "cell", "width": 0.02, "thickness": 0.002},
+      "walls": {"plate_friction": 0.1}}, False),
+    ({"geometry": {"kind": "cell", "width": 0.02, "thickness": 0.002},
+      "walls": {"ram": "stick"}}, False),
+    ({"geometry": {"kind": "die", "diameter": 0.02}}, True),
+    ({"geometry": {"kind": "die", "diameter": 0.02}, "walls": {"bottom": "stick"}}, False),
+])
+def test_a_scene_that_cannot_nucleate_is_told_so(overrides: dict, warns: bool) -> None:
+    """Nothing breaks the uniformity (no friction, heterogeneity, stick face or seed): the run
+    would compact homogeneously through the spinodal range — the scene is warned, by name."""
+    from phasefront.scenes.physics import missing_nucleation_site
+
+    msg = missing_nucleation_site(pf.Scene.from_dict(overrides))
+    assert (msg is not None) == warns
+    if warns:
+        assert "heterogeneity.amplitude" in msg and "walls.friction" in msg

@@ -72,6 +72,7 @@ def test_lattice_pinning_of_under_resolved_fronts():
     assert resolved == pytest.approx(exact, rel=0.03)
 
 
+@pytest.mark.filterwarnings("ignore:no nucleation site:UserWarning")
 def test_under_resolved_scene_warns():
     """A scene with h > δ/4 warns, naming geometry.elements."""
     with pytest.warns(UserWarning, match="geometry.elements"):

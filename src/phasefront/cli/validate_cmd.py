@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from .common import load_scene
@@ -49,6 +50,11 @@ def run(args: argparse.Namespace) -> int:
     from ..scenes import validate_physics
 
     validate_physics(scene)  # the checks that need the energy's Maxwell data
+    from ..scenes.physics import missing_nucleation_site
+
+    uniform = missing_nucleation_site(scene)
+    if uniform is not None:
+        print(f"warning: {uniform}", file=sys.stderr)
     print(f"OK: {args.scene}")
     if not args.brief:
         print(scene.to_toml(), end="")

@@ -104,6 +104,12 @@ class ColumnModel:
             self.lam_mid = -np.inf
             self.delta = np.inf
         self.warnings: list[str] = []
+        if self.mx is not None:
+            from ..scenes.physics import missing_nucleation_site
+
+            uniform = missing_nucleation_site(sc)
+            if uniform is not None:
+                self._warn(uniform)
         if self.mx is None:
             pass
         elif self.kappa == 0.0:

@@ -189,6 +189,11 @@ class PlaneModel:
                            f"is nonconvex); use G well below {gc:.3g} Pa")
             # a convex φ is a legitimate choice (Janssen compaction): no warning
             return
+        from ..scenes.physics import missing_nucleation_site
+
+        uniform = missing_nucleation_site(self.scene)
+        if uniform is not None:
+            self._warn(uniform)
         if mat.capillarity == 0.0:
             self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
                        "pressure, not at the transformation pressure p_t (physics.md §4)")

@@ -24,7 +24,7 @@ from pathlib import Path
 from ..errors import NoTransformation, SceneError
 from .scene import Scene
 
-__all__ = ["validate_physics", "required_stretch_range"]
+__all__ = ["validate_physics", "required_stretch_range", "missing_nucleation_site"]
 
 
 def _maxwell(scene: Scene):  # type: ignore[no-untyped-def]
@@ -118,3 +118,25 @@ def validate_physics(scene: Scene) -> None:
                          f"{'λ = 1 (relaxed start)' if scene.initial.state == 'relaxed' else 'λ_L'}"
                          f"); extend the energy's range to cover it"
                          f"{' or shorten ' + what if what != 'ram.pressure' else ''}")
+
+
+def missing_nucleation_site(scene: Scene) -> str | None:
+    """A warning text when nothing in the scene breaks its uniformity, else ``None``.
+
+    A relaxed start under a displacement-driven ram, without wall or plate friction, without
+    heterogeneity and (2D) with slipping ram and bottom faces stays exactly uniform: it compacts
+    homogeneously, through the spinodal range, and no front forms (round-off is not a
+    nucleation site). Meshes from a file are not judged (their shape may break the symmetry)."""
+    g, w = scene.geometry, scene.walls
+    if g.kind == "mesh" or scene.initial.state != "relaxed" or scene.heterogeneity.amplitude > 0:
+        return None
+    if scene.ram.mode == "pressure" or w.friction > 0:
+        return None
+    if g.kind == "cell" and (w.plate_friction > 0 or "stick" in (w.ram, w.bottom)):
+        return None
+    if g.kind == "die" and "stick" in (w.ram, w.bottom):
+        return None
+    return ("no nucleation site: without wall friction, heterogeneity, a stick face or an H "
+            "seed the state stays uniform and compacts homogeneously through the spinodal range "
+            "(no front forms); set heterogeneity.amplitude, walls.friction or "
+            "initial.state = \"maxwell\"")
