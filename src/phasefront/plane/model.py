@@ -503,6 +503,8 @@ class PlaneModel:
         factorisation must reduce the scaled residual norm by :attr:`contraction` with the full
         step, otherwise the tangent at the current iterate is assembled and factorised and the
         iteration repeated with a backtracking line search (``‖r(x + α dx)‖ < (1 − 10⁻⁴α)‖r‖``).
+        After one such failure the rest of the step is full Newton (no further reuse attempts,
+        each of which costs an assembly and a solve); the next step tries reuse again.
         """
         if dt <= 0:
             raise ValueError(f"dt must be > 0, got {dt}")
