@@ -156,7 +156,7 @@ def test_steps_from_a_checkpointed_state_repeat_bit_for_bit(tmp_path, solver: st
             f0 = fresh.profile.factorisations
             out = fresh.step(st, t, dt, Control("displacement", v * t, v))
             if j == k:  # only the rebuild of the recorded factors: a reuse-only step
-                    reused += int(fresh.profile.factorisations - f0 == 1)
+                reused += int(fresh.profile.factorisations - f0 == 1)
             st = out.state
             assert "factor_id" in st, (k, j)  # the loaded factors stay recorded
             assert np.array_equal(st["u"], states[j + 1]["u"]), (k, j)

@@ -4,8 +4,8 @@ a Maxwell-start run once the interface is resolved.
 
 Tolerances are the column's: 0.1 % of the ram work without wall friction, 1 % with it (friction
 then takes about half of the work). Measured (40 × 4 elements, h ≈ δ/4.5): cell 4.8e-4, cell
-with plate friction 2.7e-3, die 3.9e-4, die with wall friction 2.8e-3. The closure degrades on under-resolved meshes (10
-elements, h ≈ δ: 4 %; 20: 0.9 %) — elements there snap through the spinodal range in a step,
+with plate friction 2.7e-3, die 3.9e-4, die with wall friction 2.8e-3. The closure degrades on
+under-resolved meshes (10 elements, h ≈ δ: 4 %; 20: 0.9 %) — elements there snap through the spinodal range in a step,
 where the one-step quadrature of the dissipation is poor — and barely with rtol (4.3 % → 3.4 %
 for rtol 2e-3 → 2e-4), so this is the resolution the warning asks for, not the time step.
 """

@@ -105,14 +105,17 @@ class ColumnModel:
             self.delta = np.inf
         self.warnings: list[str] = []
         if self.mx is not None:
-            from ..scenes.physics import missing_nucleation_site
+            self._check_physics()
 
-            uniform = missing_nucleation_site(sc)
-            if uniform is not None:
-                self._warn(uniform)
-        if self.mx is None:
-            pass
-        elif self.kappa == 0.0:
+    def _check_physics(self) -> None:
+        """Warn when nothing can nucleate a front, without capillarity, or when ``h > δ/4``
+        (physics.md §4); only for an energy with a transformation."""
+        from ..scenes.physics import missing_nucleation_site
+
+        uniform = missing_nucleation_site(self.scene)
+        if uniform is not None:
+            self._warn(uniform)
+        if self.kappa == 0.0:
             self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
                        "pressure, not at the transformation pressure p_t (physics.md §4)")
         elif self.grid.h > 0.25 * self.delta:
@@ -123,7 +126,7 @@ class ColumnModel:
 
     def _warn(self, message: str) -> None:
         self.warnings.append(message)
-        warnings.warn(message, stacklevel=3)
+        warnings.warn(message, stacklevel=4)  # the caller of ColumnModel(...)
 
     # -- contract ---------------------------------------------------------------------------
     def default_stroke(self) -> float:

@@ -423,12 +423,12 @@ class PlaneModel:
     def _resistance_lower(self, J_n: FloatArray) -> FloatArray | float:
         """``b = −χ(J_n)``: the resistance also opposes expansion inside (λ_H, λ_L) (see
         :mod:`phasefront.column.local`); 0 without a resistance or a transformation."""
-        mx = getattr(self, "mx", None)
-        if self.mat.p_f <= 0 or mx is None or not np.isfinite(mx.lam_L):
+        mx = self.maxwell
+        if self.mat.p_f <= 0 or mx.lam_L is None or mx.lam_H is None:
             return 0.0
         from ..column.local import rearrangement_window
 
-        return -rearrangement_window(J_n, float(mx.lam_H), float(mx.lam_L))
+        return -rearrangement_window(J_n, mx.lam_H, mx.lam_L)
 
     def _sync_factors(self, state: State) -> None:
         """Make the loaded factorisation a function of ``state`` alone.
@@ -461,7 +461,6 @@ class PlaneModel:
         # ... and the record itself, so a step that only reuses these factors records them too
         self._factor_record = {k[len("factor_"):]: v for k, v in state.items()
                                if k.startswith("factor_") and k not in ("factor_id", "factor_stale")}
-        self._factor_record.setdefault("J_s", None)
 
     def _factor_keys(self) -> dict[str, Any]:
         """State entries recording the loaded factorisation (for :meth:`_sync_factors`)."""
@@ -608,7 +607,8 @@ class PlaneModel:
             self.profile.newton_failures.append((t, "newton"))
             return StepOutcome(None, False, it, "newton", norm)
         self._stale = False  # the last factors are the newest tangent: the next step may reuse
-        new = self._new_state(state, t, dt, u, theta, r, aux, kind, control, J_star, dt_eff)
+        new = self._new_state(state, t, dt, u, theta, r, aux, kind, control, J_star, dt_eff,
+                              lower)
         new.update(self._factor_keys())
         new["iterations"] = it
         return StepOutcome(new, True, it, "", norm)
@@ -904,7 +904,8 @@ class PlaneModel:
 
     def _new_state(self, old: State, t: float, dt: float, u: FloatArray, theta: FloatArray,
                    r: FloatArray, aux: dict[str, Any], kind: str, control: Control,
-                   J_star: FloatArray | None = None, dt_eff: float | None = None) -> State:
+                   J_star: FloatArray | None = None, dt_eff: float | None = None,
+                   lower: FloatArray | float = 0.0) -> State:
         geo = self.geo
         J = aux["resp"].J
         J_n = old["J"]
@@ -923,7 +924,7 @@ class PlaneModel:
             wres = self.mat.resistance_stretch
             from ..column.local import clip_between
 
-            g = clip_between((old["J_s"] - J) / wres, self._resistance_lower(J_n))[1]
+            g = clip_between((old["J_s"] - J) / wres, lower)[1]  # the step's window
             fric = float((geo.w * self.mat.p_f * g * (-dJ)).sum()) / self.area
             extra["J_s"] = J + wres * g
         if "J_prev" in old:

@@ -4,8 +4,8 @@ In uniaxial strain (``F = diag(1, λ[, 1])``, the laterally uniform state of a s
 the isochoric shear term adds ``W_s = G/2 (1 − λ)²/λ`` (plane) or
 ``G/2 ((2 + λ²) λ^{−2/3} − 3)`` (axisymmetric) to the stored energy, so a 2D run reduces to
 the 1D column with ``φ_1`` (equal to φ when ``G = 0``). This module finds ``λ_L > λ_H`` and
-``p_t`` of ``φ_1`` (with :mod:`phasefront.common_tangent`) — used for the phase threshold ``(λ_L + λ_H)/2``, the Maxwell initial state and
-scales.
+``p_t`` of ``φ_1`` (with :mod:`phasefront.common_tangent`) — used for the phase threshold
+``(λ_L + λ_H)/2``, the Maxwell initial state and scales.
 """
 
 from __future__ import annotations
@@ -86,8 +86,8 @@ def critical_shear_modulus(energy: Energy, axisymmetric: bool, n: int = 4001) ->
 
 
 def maxwell_data(energy: Energy) -> MaxwellData:
-    """Maxwell data of ``energy`` on its domain ∩ (0, 1.2] (:func:`phasefront.common_tangent.maxwell`:
-    the first transformation met in compaction); ``None`` values when it is convex there."""
+    """Maxwell data of ``energy`` on its domain ∩ (0, 1.2]: the first transformation met in
+    compaction (:func:`phasefront.common_tangent.maxwell`); ``None`` values when convex there."""
     from ..common_tangent import maxwell
     from ..errors import NoTransformation
 

@@ -132,9 +132,9 @@ def missing_nucleation_site(scene: Scene) -> str | None:
         return None
     if scene.ram.mode == "pressure" or w.friction > 0:
         return None
-    if g.kind == "cell" and (w.plate_friction > 0 or "stick" in (w.ram, w.bottom)):
+    if g.kind != "column" and "stick" in (w.ram, w.bottom):  # 2D: corners concentrate stress
         return None
-    if g.kind == "die" and "stick" in (w.ram, w.bottom):
+    if g.kind == "cell" and w.plate_friction > 0:
         return None
     return ("no nucleation site: without wall friction, heterogeneity, a stick face or an H "
             "seed the state stays uniform and compacts homogeneously through the spinodal range "
