@@ -18,7 +18,7 @@ import time
 import numpy as np
 import scipy.sparse as sp
 
-from phasefront.plane import PlaneModel
+from phasefront.plane import PlaneModel, fused
 from phasefront.plane.linear_solver import Pardiso, SparseLU
 from phasefront.plane.march import march
 from phasefront.scenes import Scene
@@ -35,14 +35,28 @@ def rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def _median_time(f: object, repeat: int = 5) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()  # type: ignore[operator]
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
 def kernel_costs(n: int, orderings: list[str]) -> None:
-    m = PlaneModel(default_cell(n), linear_solver="splu")
+    m = PlaneModel(default_cell(n), linear_solver="splu", assembly="numpy")
     st = m.initial_state()
     u = st["u"].copy()
     u[:, 1] = -0.01 * m.mesh.points[:, 1]
-    t0 = time.perf_counter()
-    r, data, _ = m._assemble(u, st["theta"], st["J"], st["u"], 0.01, True, 1e-6, None, st.get("J_s"))
-    ta = time.perf_counter() - t0
+    args = (u, st["theta"], st["J"], st["u"], 0.01, True, 1e-6, None, st.get("J_s"))
+    r, data, _ = m._assemble(*args)
+    ta = _median_time(lambda: m._assemble(*args))
+    timing = [f"assembly numpy={ta:6.3f}s"]
+    if fused.available():
+        mf = PlaneModel(default_cell(n), linear_solver="splu", assembly="fused")
+        mf._assemble(*args)  # compile / load the cache
+        timing.append(f"fused={_median_time(lambda: mf._assemble(*args)):6.3f}s")
     fixed, free, emask = m._constraints("displacement")
     data = data.copy()
     data[emask] = 0.0
@@ -50,13 +64,16 @@ def kernel_costs(n: int, orderings: list[str]) -> None:
     K = sp.csr_matrix((data, m._indices, m._indptr), shape=(m.ndof, m.ndof))
     rhs = -r
     rhs[fixed] = 0
-    out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.nnz:9d} assembly={ta:6.3f}s"]
+    out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.nnz:9d}", *timing]
     for o in orderings:
+        # the models' tangent is unsymmetric with friction: the general factorisation
+        solver = Pardiso() if o == "pardiso" else SparseLU(o)
         t0 = time.perf_counter()
-        solver = Pardiso(symmetric=True) if o == "pardiso" else SparseLU(o)
-        solver.factorize(K)
-        solver.solve(rhs)
-        out.append(f"{o}={time.perf_counter() - t0:6.3f}s")
+        solver.factorize(K)  # PARDISO: symbolic analysis (once per pattern) + numeric
+        first = time.perf_counter() - t0
+        again = _median_time(lambda: solver.factorize(K), 3)  # numeric only for PARDISO
+        solve = _median_time(lambda: solver.solve(rhs))
+        out.append(f"{o}: first={first:6.3f}s factorise={again:6.3f}s solve={solve:6.3f}s")
     out.append(f"rss={rss_mb():.0f}MB")
     print(" ".join(out), flush=True)
 

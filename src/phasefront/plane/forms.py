@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from ..column.local import clip_between
 from ..energy import Energy
 
-__all__ = ["Material2D", "PointResponse", "jacobian", "point_response"]
+__all__ = ["Material2D", "PointResponse", "jacobian", "point_response", "volumetric_response"]
 
 FloatArray = NDArray[np.float64]
 
@@ -90,10 +90,35 @@ def jacobian(F: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     return J2 * f33, cof, H
 
 
+def volumetric_response(mat: Material2D, J: FloatArray, theta: FloatArray, J_n: FloatArray,
+                        dt: float, xi_shift: FloatArray | float = 0.0,
+                        J_s: FloatArray | None = None, lower: FloatArray | float = 0.0,
+                        want_energy: bool = True) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``s = ∂ψ_v/∂J`` (Pa), ``k = ∂²ψ_v/∂J²`` (Pa) and ``ψ_v`` (J/m³; zeros unless
+    ``want_energy``) at the quadrature points; arguments as :func:`point_response`."""
+    rate = (J - J_n) / dt
+    H = mat.penalty
+    eta = mat.viscosity
+    with np.errstate(invalid="ignore", divide="ignore"):
+        phi = mat.stored.phi(J) if want_energy else 0.0
+        s = mat.stored.dphi(J) - xi_shift + eta * rate + H * (J - theta)
+        k = mat.stored.d2phi(J) + eta / dt + H
+    energy = ((phi - xi_shift * (J - 1) + 0.5 * eta * dt * rate**2 + 0.5 * H * (theta - J) ** 2)
+              if want_energy else np.zeros_like(J))
+    if mat.p_f > 0 and J_s is not None:
+        w = mat.resistance_stretch
+        G_, g, dg = clip_between((J_s - J) / w, lower)
+        s = s - mat.p_f * g
+        k = k + (mat.p_f / w) * dg
+        if want_energy:
+            energy = energy + mat.p_f * w * G_
+    return s, k, energy
+
+
 def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: FloatArray,
                    dt: float, xi_shift: FloatArray | float = 0.0,
                    want_tangent: bool = True, J_s: FloatArray | None = None,
-                   lower: FloatArray | float = 0.0) -> PointResponse:
+                   lower: FloatArray | float = 0.0, want_energy: bool = True) -> PointResponse:
     """Evaluate ``ψ_v + W_s``, ``P``, ``A`` at the quadrature points.
 
     Parameters
@@ -113,22 +138,12 @@ def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: Float
     lower
         Lower bound ``b = −χ(J_n)`` of the resistance in units of ``p_f`` (the column's
         rearrangement window: the reverse transformation is resisted too; 0: compaction only).
+    want_energy
+        Evaluate the energy density ``PointResponse.energy`` (zeros otherwise: Newton's
+        residual and tangent do not need it, and ``φ_s`` costs as much as ``φ_s'``).
     """
     J, cof, HJ = jacobian(F)
-    rate = (J - J_n) / dt
-    H = mat.penalty
-    eta = mat.viscosity
-    with np.errstate(invalid="ignore", divide="ignore"):
-        phi = mat.stored.phi(J)
-        s = mat.stored.dphi(J) - xi_shift + eta * rate + H * (J - theta)
-        k = mat.stored.d2phi(J) + eta / dt + H
-    energy = (phi - xi_shift * (J - 1) + 0.5 * eta * dt * rate**2 + 0.5 * H * (theta - J) ** 2)
-    if mat.p_f > 0 and J_s is not None:
-        w = mat.resistance_stretch
-        G_, g, dg = clip_between((J_s - J) / w, lower)
-        s = s - mat.p_f * g
-        k = k + (mat.p_f / w) * dg
-        energy = energy + mat.p_f * w * G_
+    s, k, energy = volumetric_response(mat, J, theta, J_n, dt, xi_shift, J_s, lower, want_energy)
     P = s[..., None] * cof
     A = (k[..., None, None] * cof[..., :, None] * cof[..., None, :]
          + s[..., None, None] * HJ) if want_tangent else np.zeros(0)
@@ -137,7 +152,8 @@ def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: Float
         beta, m = (2.0 / 3.0, 3.0) if mat.axisymmetric else (1.0, 2.0)
         I1 = (F**2).sum(-1)
         Jb = J ** (-beta)
-        energy = energy + 0.5 * G * (I1 * Jb - m)
+        if want_energy:
+            energy = energy + 0.5 * G * (I1 * Jb - m)
         P = P + 0.5 * G * (2 * F * Jb[..., None] - beta * (I1 * Jb / J)[..., None] * cof)
         if want_tangent:
             nF = F.shape[-1]

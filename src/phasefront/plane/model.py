@@ -25,7 +25,9 @@ Time integration: ``numerics.scheme`` ``bdf2`` (variable-step BDF2 of the viscou
 friction directions use the step's slip ``u − u_n`` (rate-independent). Newton is a modified
 Newton: the tangent is factorised (PARDISO, :mod:`.linear_solver`) only when reusing the last
 factors — across iterations *and* steps — fails to contract the residual by
-:attr:`PlaneModel.contraction`; a fresh tangent gets a backtracking line search.
+:attr:`PlaneModel.contraction`; a fresh tangent gets a backtracking line search. The
+predictor extrapolates ``u`` and ``θ`` with their last rates. Element loops: numba-compiled
+(:mod:`.fused`) when numba is installed, batched numpy otherwise (``assembly=``).
 
 Boundary conditions: bottom ``u_y = 0`` (``stick``: also ``u_x = 0``); ram ``u_y = −d``
 (displacement control) or a uniform dead-load traction ``−p e_y`` per reference area (pressure
@@ -46,7 +48,8 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from ..stepping.model import Control, Frame, State, StepOutcome
-from .forms import Material2D, point_response
+from . import fused
+from .forms import Material2D, point_response, volumetric_response
 from .friction import dsgn, sgn, vector_sgn
 from .front import front_depths, front_positions
 from .kinematics import ElementGeometry, element_geometry
@@ -86,17 +89,26 @@ class PlaneModel:
         ``H_θ`` in units of the energy's nonconvexity ``max(−min φ_s'', 0)`` (or of ``φ_s''(1)``
         for a convex energy).
     linear_solver
-        ``"auto"``, ``"umfpack"``, ``"splu"`` or ``"splu:<ordering>"``.
+        ``"auto"``, ``"pardiso"``, ``"splu"`` or ``"splu:<ordering>"``
+        (:func:`.linear_solver.make_solver`).
     mesh
         Use this mesh instead of the one the scene describes.
+    assembly
+        Element loop: ``"auto"`` (``"fused"`` when numba imports, else ``"numpy"``),
+        ``"fused"`` (:mod:`.fused`) or ``"numpy"`` (the batched reference path).
     """
 
     #: Modified Newton: reused factors must cut the residual norm at least by this factor.
     contraction: float = 0.3
 
     def __init__(self, scene: Any, *, penalty_factor: float = 32.0,
-                 linear_solver: str = "auto", mesh: PlaneMesh | None = None) -> None:
+                 linear_solver: str = "auto", mesh: PlaneMesh | None = None,
+                 assembly: str = "auto") -> None:
         g, mat, walls = scene.geometry, scene.material, scene.walls
+        if assembly not in ("auto", "numpy", "fused"):
+            raise ValueError(f"assembly = {assembly!r}: use auto, numpy or fused")
+        #: The element loop: numba-compiled (:mod:`.fused`) or batched numpy (the reference).
+        self.assembly = ("fused" if fused.available() else "numpy") if assembly == "auto" else assembly
         if g.kind not in ("cell", "die", "mesh"):
             raise ValueError(f"geometry.kind = {g.kind!r}: the plane models take cell, die or mesh")
         self.scene = scene
@@ -373,8 +385,8 @@ class PlaneModel:
         theta = self._theta_equilibrium(J)
         d = float(-u[self.ram_nodes, 1] @ self.ram_weights / self.area)
         state: State = {"t": 0.0, "dt": 0.0, "u": u, "theta": theta, "J": J,
-                        "u_rate": np.zeros((n, 2)), "d": d, "ram_displacement": d,
-                        "ram_pressure": 0.0, "bottom_pressure": 0.0, "viscous_dissipation": 0.0,
+                        "u_rate": np.zeros((n, 2)), "theta_rate": np.zeros(n), "d": d,
+                        "ram_displacement": d, "ram_pressure": 0.0, "bottom_pressure": 0.0, "viscous_dissipation": 0.0,
                         "ram_work": 0.0, "friction_dissipation": 0.0, "plate_friction_work": 0.0,
                         "wall_friction_work": 0.0, "resistance_dissipation": 0.0, "iterations": 0}
         if self.mat.p_f > 0:
@@ -523,7 +535,8 @@ class PlaneModel:
             speed = abs(control.rate) if control.rate else self.v_ref
             eps_v = float(num.friction_velocity) * max(speed, 1e-300)
         p_ram = float(control.value) if kind == "pressure" else None
-        u, theta = self._predictor(state, dt, kind, control), th_n.copy()
+        u = self._predictor(state, dt, kind, control)
+        theta = th_n + dt * state["theta_rate"] if "theta_rate" in state else th_n.copy()
         max_it = int(num.max_newton)
         tol = float(num.newton_tol)
 
@@ -545,10 +558,13 @@ class PlaneModel:
         converged = norm <= tol
         fresh = False
         reuse = True
+        pending: Any = None  # the tangent at u, θ if the accepted trial already assembled it
+        prev_norm = np.inf
         while not converged and it < max_it:
             it += 1
             if self._factored != kind or self._stale:
-                tan = assemble(u, theta, True)
+                tan = pending if pending is not None else assemble(u, theta, True)
+                pending = None
                 if tan is None:
                     return StepOutcome(None, False, it, "domain", norm)
                 try:
@@ -582,10 +598,14 @@ class PlaneModel:
                     reuse = False  # not again in this step: the chord is not contracting here
                     continue
             else:
+                # Without reuse the next iteration factorises the tangent at the accepted point:
+                # assemble it with the full step's residual (one assembly instead of two),
+                # unless the iteration is expected to converge (the last contraction again).
+                want = not reuse and norm * min(1.0, norm / prev_norm) > tol
                 alpha, accepted = 1.0, False
                 for _ls in range(12):
                     ut, tht = u + alpha * du, theta + alpha * dth
-                    trial = assemble(ut, tht, False)
+                    trial = assemble(ut, tht, want and alpha == 1.0)
                     if trial is not None:
                         nt = self._norm(trial[0], free)
                         if nt < (1 - 1e-4 * alpha) * norm or nt <= tol:
@@ -599,8 +619,9 @@ class PlaneModel:
                 u, theta = ut, tht
                 fresh = False  # the next iteration reuses these factors, unless reuse failed
                 self._stale = not reuse
+            pending = trial if len(trial[1]) else None
             r, _, aux = trial
-            norm = nt
+            prev_norm, norm = norm, nt
             converged = norm <= tol
         if not converged:
             self._stale = True
@@ -829,8 +850,11 @@ class PlaneModel:
             return None
         the = theta[c]
         tq = the @ geo.N.T
+        if self.assembly == "fused":
+            return self._assemble_fused(u, F, J, the, tq, J_n, u_n, dt, tangent, eps_v, p_ram,
+                                        J_s, dt_visc, u_old, lower, t0)
         resp = point_response(mat, F, tq, J_n, dt if dt_visc is None else dt_visc, self.xi_shift,
-                              want_tangent=tangent, J_s=J_s, lower=lower)
+                              want_tangent=tangent, J_s=J_s, lower=lower, want_energy=False)
         if not np.all(np.isfinite(resp.s)):
             return None
         w = geo.w
@@ -839,7 +863,7 @@ class PlaneModel:
         wP = w[..., None] * resp.P
         r_u = np.einsum("eqak,eqk->ea", Bt, wP)
         r_t = np.einsum("eab,eb->ea", self._Ktt, the) - H * ((w * J) @ geo.N)
-        aux: dict[str, Any] = {"resp": resp}
+        aux: dict[str, Any] = {"J": resp.J}
         if tangent:
             wA = w[..., None, None] * resp.A
             BA = np.matmul(Bt, wA).transpose(0, 2, 1, 3).reshape(ne, 2 * nn, nq * nF)
@@ -883,6 +907,41 @@ class PlaneModel:
             Ke[:, 2 * nn:, : 2 * nn] = -H * (geo.N.T @ v)  # K_θu = K_uθᵀ without plate terms
             Ke[:, 2 * nn:, 2 * nn:] = self._Ktt
             data = np.bincount(self._scatter, weights=Ke.ravel(), minlength=self.nnz)
+        return self._finish_assembly(r, data, aux, u, u_n, dt, tangent, eps_v, p_ram, u_old, t0)
+
+    def _assemble_fused(self, u: FloatArray, F: FloatArray, J: FloatArray, the: FloatArray,
+                        tq: FloatArray, J_n: FloatArray, u_n: FloatArray, dt: float,
+                        tangent: bool, eps_v: float, p_ram: float | None,
+                        J_s: FloatArray | None, dt_visc: float | None, u_old: FloatArray | None,
+                        lower: FloatArray | float, t0: float
+                        ) -> tuple[FloatArray, FloatArray, dict[str, Any]] | None:
+        """:meth:`_assemble` with the element loop of :mod:`.fused` (same arguments)."""
+        geo, mat = self.geo, self.mat
+        s, k, _ = volumetric_response(mat, J, tq, J_n, dt if dt_visc is None else dt_visc,
+                                      self.xi_shift, J_s, lower, want_energy=False)
+        if not np.all(np.isfinite(s)):
+            return None
+        c = self.mesh.cells
+        aux: dict[str, Any] = {"J": J}
+        if self.c_plate > 0:
+            vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[c]) / dt
+            vt = vq if u_old is None else np.einsum("qa,eac->eqc", geo.N, (u - u_old)[c]) / dt
+        else:
+            vq = vt = np.zeros((1, 1, 2))
+        beta = 2.0 / 3.0 if mat.axisymmetric else 1.0
+        re, data, power = fused.element_system(
+            geo.B, geo.N, geo.w, F, s, k, J, mat.shear_modulus, beta, self.penalty, self._Ktt,
+            the, self.c_plate, vq, vt, eps_v, dt, tangent, self._scatter, self.nnz)
+        if self.c_plate > 0:
+            aux["plate_power"] = power
+        r = np.bincount(self.edofs.ravel(), weights=re.ravel(), minlength=self.ndof)
+        return self._finish_assembly(r, data, aux, u, u_n, dt, tangent, eps_v, p_ram, u_old, t0)
+
+    def _finish_assembly(self, r: FloatArray, data: FloatArray, aux: dict[str, Any],
+                         u: FloatArray, u_n: FloatArray, dt: float, tangent: bool, eps_v: float,
+                         p_ram: float | None, u_old: FloatArray | None, t0: float
+                         ) -> tuple[FloatArray, FloatArray, dict[str, Any]]:
+        """The nodal terms of :meth:`_assemble`: the ram's dead load and the wall friction."""
         if p_ram is not None:
             r[self.n + self.ram_nodes] += p_ram * self.ram_weights
         if self.mu_wall > 0 and len(self.wall_nodes):
@@ -907,7 +966,7 @@ class PlaneModel:
                    J_star: FloatArray | None = None, dt_eff: float | None = None,
                    lower: FloatArray | float = 0.0) -> State:
         geo = self.geo
-        J = aux["resp"].J
+        J = aux["J"]
         J_n = old["J"]
         J_star = J_n if J_star is None else J_star
         dt_eff = dt if dt_eff is None else dt_eff
@@ -939,7 +998,8 @@ class PlaneModel:
         wall = float(aux.get("wall_power", 0.0)) * dt / self.area
         work = 0.5 * (p_top + old["ram_pressure"]) * (d - old["d"])
         return {"t": float(t), "dt": float(dt), "u": u, "theta": theta, "J": J, "J_prev": J_n,
-                "u_rate": (u - old["u"]) / dt, "d": d, "ram_displacement": d,
+                "u_rate": (u - old["u"]) / dt, "theta_rate": (theta - old["theta"]) / dt,
+                "d": d, "ram_displacement": d,
                 "ram_pressure": p_top, "bottom_pressure": p_bot,
                 "viscous_dissipation": old["viscous_dissipation"] + visc,
                 "ram_work": old["ram_work"] + work,
