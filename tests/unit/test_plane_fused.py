@@ -61,7 +61,7 @@ def test_fused_equals_numpy(kind: str, tangent: bool) -> None:
     assert len(d1) == len(d0)
     if tangent:
         assert np.abs(d1 - d0).max() <= 1e-12 * np.abs(d0).max()
-    np.testing.assert_array_equal(a1["J"], a0["J"])
+    np.testing.assert_allclose(a1["J"], a0["J"], rtol=1e-14, atol=0)
     for key in ("plate_power", "wall_power"):
         assert (key in a1) == (key in a0)
         if key in a0:

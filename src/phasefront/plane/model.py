@@ -842,9 +842,12 @@ class PlaneModel:
         nn = c.shape[1]
         ne, nq = geo.w.shape
         nF = geo.nF
-        ue = self._element_u(u)
-        F = geo.deformation_gradient(ue)
-        J = (F[..., 0] * F[..., 3] - F[..., 1] * F[..., 2]) * (F[..., 4] if geo.axisymmetric else 1.0)
+        if self.assembly == "fused":
+            F, J = fused.deformation(geo.B, c, u)
+        else:
+            F = geo.deformation_gradient(self._element_u(u))
+            J = (F[..., 0] * F[..., 3] - F[..., 1] * F[..., 2]) * (F[..., 4] if geo.axisymmetric
+                                                                   else 1.0)
         lo, hi = self._domain
         if not (np.all(J > lo) and np.all(J < hi)):
             return None
@@ -921,17 +924,14 @@ class PlaneModel:
                                       self.xi_shift, J_s, lower, want_energy=False)
         if not np.all(np.isfinite(s)):
             return None
-        c = self.mesh.cells
         aux: dict[str, Any] = {"J": J}
-        if self.c_plate > 0:
-            vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[c]) / dt
-            vt = vq if u_old is None else np.einsum("qa,eac->eqc", geo.N, (u - u_old)[c]) / dt
-        else:
-            vq = vt = np.zeros((1, 1, 2))
+        du_a = (u - u_n) / dt
+        du_t = du_a if u_old is None else (u - u_old) / dt
         beta = 2.0 / 3.0 if mat.axisymmetric else 1.0
         re, data, power = fused.element_system(
             geo.B, geo.N, geo.w, F, s, k, J, mat.shear_modulus, beta, self.penalty, self._Ktt,
-            the, self.c_plate, vq, vt, eps_v, dt, tangent, self._scatter, self.nnz)
+            the, self.c_plate, self.mesh.cells, du_a, du_t, eps_v, dt, tangent, self._scatter,
+            self.nnz)
         if self.c_plate > 0:
             aux["plate_power"] = power
         r = np.bincount(self.edofs.ravel(), weights=re.ravel(), minlength=self.ndof)

@@ -1,0 +1,215 @@
+"""The numba kernels behind :mod:`phasefront.plane.fused` (imported only when used: this
+module imports numba at the top so that its compiled functions can be cached on disk)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numba
+import numpy as np
+
+__all__ = ["element", "kernel", "deform"]
+
+
+@numba.njit(cache=True, nogil=True)
+def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
+            beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any, du_a: Any,
+            du_t: Any, eps: float, dt: float, tangent: bool, re: Any, Ke_all: Any,
+            Ke: Any, cof: Any, HJ: Any, P: Any, A: Any, BA: Any, v: Any, dtau: Any,
+            dtau_du: Any, comp: Any, ncomp: Any) -> float:
+    """One element: ``re[e]``, ``Ke_all[e]`` (with ``tangent``); returns its plate power."""
+    nq, nF, nu = B.shape[1], B.shape[2], B.shape[3]
+    nn = N.shape[1]
+    nd = nu + nn
+    power = 0.0
+    if tangent:
+        Ke[:, :] = 0.0
+    for a in range(nd):
+        re[e, a] = 0.0
+    for q in range(nq):
+        wq = w[e, q]
+        f0, f1, f2, f3 = F[e, q, 0], F[e, q, 1], F[e, q, 2], F[e, q, 3]
+        f33 = F[e, q, 4] if nF == 5 else 1.0
+        cof[0], cof[1], cof[2], cof[3] = f3 * f33, -f2 * f33, -f1 * f33, f0 * f33
+        HJ[:, :] = 0.0
+        HJ[0, 3] = f33
+        HJ[3, 0] = f33
+        HJ[1, 2] = -f33
+        HJ[2, 1] = -f33
+        if nF == 5:
+            cof[4] = f0 * f3 - f1 * f2
+            HJ[0, 4] = f3
+            HJ[4, 0] = f3
+            HJ[3, 4] = f0
+            HJ[4, 3] = f0
+            HJ[1, 4] = -f2
+            HJ[4, 1] = -f2
+            HJ[2, 4] = -f1
+            HJ[4, 2] = -f1
+        sq, kq, Jq = s[e, q], k[e, q], J[e, q]
+        for i in range(nF):
+            P[i] = sq * cof[i]
+        c1 = c2 = c3 = c4 = 0.0
+        if shear > 0.0:
+            I1 = 0.0
+            for i in range(nF):
+                I1 += F[e, q, i] * F[e, q, i]
+            Jb = Jq ** (-beta)
+            for i in range(nF):
+                P[i] += 0.5 * shear * (2.0 * F[e, q, i] * Jb - beta * I1 * Jb / Jq * cof[i])
+            c1 = shear * Jb
+            c2 = shear * beta * Jb / Jq
+            c3 = 0.5 * shear * beta * (beta + 1.0) * I1 * Jb / (Jq * Jq)
+            c4 = 0.5 * shear * beta * I1 * Jb / Jq
+        # residual: r_u += w Bᵀ P, r_θ −= H w J N
+        for a in range(nu):
+            cset = 0 if a < nn else 1
+            acc = 0.0
+            for ii in range(ncomp[cset]):
+                i = comp[cset, ii]
+                acc += B[e, q, i, a] * P[i]
+            re[e, a] += wq * acc
+        for a in range(nn):
+            re[e, nu + a] -= H * wq * Jq * N[q, a]
+        if tangent:
+            for i in range(nF):
+                for j in range(nF):
+                    A[i, j] = ((kq + c3) * cof[i] * cof[j] + (sq - c4) * HJ[i, j]
+                               - c2 * (F[e, q, i] * cof[j] + cof[i] * F[e, q, j]))
+                A[i, i] += c1
+            # B is block sparse: x dofs (a < nn) carry components comp[0] (xx, xy
+            # [, θθ]), y dofs comp[1] (yx, yy)
+            for a in range(nu):
+                cset = 0 if a < nn else 1
+                va = 0.0
+                for j in range(nF):
+                    acc = 0.0
+                    for ii in range(ncomp[cset]):
+                        i = comp[cset, ii]
+                        acc += B[e, q, i, a] * A[i, j]
+                    BA[a, j] = wq * acc
+                for ii in range(ncomp[cset]):
+                    i = comp[cset, ii]
+                    va += B[e, q, i, a] * cof[i]
+                v[a] = wq * va
+            for b in range(nu):
+                cset = 0 if b < nn else 1
+                for a in range(nu):
+                    acc = 0.0
+                    for jj in range(ncomp[cset]):
+                        j = comp[cset, jj]
+                        acc += BA[a, j] * B[e, q, j, b]
+                    Ke[a, b] += acc
+            for a in range(nu):
+                for b in range(nn):
+                    Ke[a, nu + b] -= H * v[a] * N[q, b]
+                    Ke[nu + b, a] -= H * v[a] * N[q, b]
+        if cp > 0.0:
+            vx = vy = tx = ty = 0.0
+            for a in range(nn):
+                node = cells[e, a]
+                vx += N[q, a] * du_a[node, 0]
+                vy += N[q, a] * du_a[node, 1]
+                tx += N[q, a] * du_t[node, 0]
+                ty += N[q, a] * du_t[node, 1]
+            qn = np.sqrt(vx * vx + vy * vy + eps * eps)
+            g0, g1 = vx / qn, vy / qn
+            tau = -(P[2] * f2 + P[3] * f3)
+            coef = wq * cp * tau
+            power += coef * (g0 * tx + g1 * ty)
+            for a in range(nn):
+                re[e, a] += coef * g0 * N[q, a]
+                re[e, nn + a] += coef * g1 * N[q, a]
+            if tangent:
+                for i in range(nF):
+                    dtau[i] = -(A[2, i] * f2 + A[3, i] * f3)
+                dtau[2] -= P[2]
+                dtau[3] -= P[3]
+                for b in range(nu):
+                    cset = 0 if b < nn else 1
+                    acc = 0.0
+                    for ii in range(ncomp[cset]):
+                        i = comp[cset, ii]
+                        acc += B[e, q, i, b] * dtau[i]
+                    dtau_du[b] = acc
+                dtau_dth = H * (cof[2] * f2 + cof[3] * f3)
+                dg00 = (1.0 - g0 * g0) / qn
+                dg01 = -g0 * g1 / qn
+                dg11 = (1.0 - g1 * g1) / qn
+                for ci in range(2):
+                    gc = g0 if ci == 0 else g1
+                    for a in range(nn):
+                        row = ci * nn + a
+                        wgN = wq * cp * gc * N[q, a]
+                        for b in range(nu):
+                            Ke[row, b] += wgN * dtau_du[b]
+                        for b in range(nn):
+                            Ke[row, nu + b] += wgN * dtau_dth * N[q, b]
+                        for di in range(2):
+                            dg = dg00 if ci + di == 0 else (dg11 if ci + di == 2 else dg01)
+                            cN = coef * dg / dt * N[q, a]
+                            for b in range(nn):
+                                Ke[row, di * nn + b] += cN * N[q, b]
+    for a in range(nn):
+        acc = 0.0
+        for b in range(nn):
+            acc += Ktt[e, a, b] * the[e, b]
+        re[e, nu + a] += acc
+    if tangent:
+        for a in range(nn):
+            for b in range(nn):
+                Ke[nu + a, nu + b] += Ktt[e, a, b]
+        Ke_all[e, :, :] = Ke
+    return power
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def kernel(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
+           beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any, du_a: Any,
+           du_t: Any, eps: float, dt: float, tangent: bool, scatter: Any, re: Any,
+           Ke_all: Any, data: Any, nchunk: int) -> float:
+    ne, nF, nu = B.shape[0], B.shape[2], B.shape[3]
+    nn = N.shape[1]
+    nd = nu + nn
+    nchunk = max(1, min(ne, nchunk))
+    size = (ne + nchunk - 1) // nchunk
+    plate_power = 0.0
+    for chunk in numba.prange(nchunk):
+        Ke = np.zeros((nd, nd))
+        cof = np.zeros(nF)
+        HJ = np.zeros((nF, nF))
+        P = np.zeros(nF)
+        A = np.zeros((nF, nF))
+        BA = np.zeros((nu, nF))
+        v = np.zeros(nu)
+        dtau = np.zeros(nF)
+        dtau_du = np.zeros(nu)
+        comp = np.array([[0, 1, 4], [2, 3, -1]])
+        ncomp = np.array([3 if nF == 5 else 2, 2])
+        power = 0.0
+        for e in range(chunk * size, min(ne, (chunk + 1) * size)):
+            power += element(e, B, N, w, F, s, k, J, shear, beta, H, Ktt, the, cp, cells,
+                             du_a, du_t, eps, dt, tangent, re, Ke_all, Ke, cof, HJ, P, A,
+                             BA, v, dtau, dtau_du, comp, ncomp)
+        plate_power += power
+    if tangent:  # serial: elements share CSR entries
+        for e in range(ne):
+            base = e * nd * nd
+            for a in range(nd):
+                for b in range(nd):
+                    data[scatter[base + a * nd + b]] += Ke_all[e, a, b]
+    return plate_power
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def deform(B: Any, cells: Any, u: Any, F: Any, J: Any) -> None:
+    ne, nq, nF, nu = B.shape
+    nn = cells.shape[1]
+    for e in numba.prange(ne):
+        for q in range(nq):
+            for i in range(nF):
+                acc = 1.0 if (i == 0 or i == 3 or i == 4) else 0.0
+                for a in range(nn):
+                    node = cells[e, a]
+                    acc += B[e, q, i, a] * u[node, 0] + B[e, q, i, nn + a] * u[node, 1]
+                F[e, q, i] = acc
+            j = F[e, q, 0] * F[e, q, 3] - F[e, q, 1] * F[e, q, 2]
+            J[e, q] = j * F[e, q, 4] if nF == 5 else j
