@@ -16,10 +16,12 @@ hands ``s``, ``k`` to :func:`element_system`, which does the rest in one compile
 
 and adds the element matrices straight into the CSR data. Identical to the numpy path to
 rounding (``tests/unit/test_plane_fused.py``). Measured on the 100 × 100 paper cell (plates,
-resistance, shear; 2-core VM): tangent assembly 86 ms (numpy) → 29 ms, residual 19 → 10 ms
-(``benchmarks/bench_plane.py``). Used when numba imports (``pip install phasefront[fast2d]``);
-compiled on first use and cached on disk (``cache=True``); the element loop runs on all
-cores (``numba.prange`` over chunks of elements; the CSR scatter is serial).
+resistance, shear; 2-core VM, medians of 22 Newton cycles): tangent assembly 95 ms (numpy) →
+22 ms, residual 22 → 9 ms (``benchmarks/bench_plane.py``). Used when numba is installed
+(``pip install phasefront[fast2d]``); compiled on first use (~6 s) and cached on disk
+(``cache=True``); the element loop runs on all cores (``numba.prange`` over chunks of
+elements; the CSR scatter is serial). The kernels live in :mod:`._fused_kernels`, imported on
+first use.
 """
 
 from __future__ import annotations
@@ -32,14 +34,10 @@ __all__ = ["available", "element_system", "deformation"]
 
 
 def available() -> bool:
-    """Whether numba imports (the fused path can be used)."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    """Whether numba is installed (the fused path can be used; it is imported on first use)."""
+    import importlib.util
 
-
+    return importlib.util.find_spec("numba") is not None
 
 
 def _kernels() -> Any:
