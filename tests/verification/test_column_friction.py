@@ -42,6 +42,36 @@ def test_janssen_transmission_convex_energy():
     assert ratio == pytest.approx(np.exp(-c * (H - r.history["ram_displacement"][-1])), rel=1e-2)
 
 
+@pytest.mark.parametrize("resistance_stretch", [2e-3, 2e-4, 5e-5])
+def test_janssen_transmission_with_the_resistance(resistance_stretch: float) -> None:
+    """The rings' energy with its frictional resistance ``p_f`` as dissipation (the paper
+    cell's column: plates and side walls, c·H = 0.85), before nucleation: the pressure still
+    decays as ``p_ram e^{−c x}`` within 1 %, whatever the resistance's elastic stretch ``w``.
+
+    Regression: with the former ``numerics.friction_slip = 1e-5`` (× H) the two elastic
+    regularisations interfered and the transmitted ratio rose to 0.464 (w = 2·10⁻⁴) and
+    0.507 (w = 5·10⁻⁵) against e^{−cH} ≈ 0.43: the friction was not mobilised where the
+    resistance's slider held the strain back.
+    """
+    H = 0.2
+    scene = pf.Scene.from_dict({
+        "geometry": {"height": H, "elements": 400, "width": 0.2, "thickness": 0.0019},
+        "material": {"energy": {"model": "ring_buckling"}},
+        "walls": {"friction": 0.01, "plate_friction": 0.01, "lateral_ratio": 0.4},
+        "ram": {"velocity": 1e-3, "stroke": 0.002},  # p_ram ≈ 2.35 kPa < nucleation (2.57)
+        "numerics": {"resistance_stretch": resistance_stretch},
+    })
+    c = wall_friction_coefficient(scene)
+    assert c * H == pytest.approx(0.85, rel=1e-3)
+    r = run_quiet(scene)
+    assert r.completed, r.stop_reason
+    assert r.history["alpha"][-1] == 0.0  # still all L
+    snap = r.snapshots[-1]
+    x = snap["X"] + snap["u"] - snap["u"][0]
+    expected = snap["p"][0] * np.exp(-c * x)
+    assert np.max(np.abs(snap["p"][1:-1] / expected[1:-1] - 1)) < 1e-2
+
+
 @pytest.fixture(scope="module")
 def friction_run():
     """Pseudo-energy column (φ stress-free at λ = 1, smoothed two parabolas) under μ = 0.3."""

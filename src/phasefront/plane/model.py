@@ -176,7 +176,7 @@ class PlaneModel:
         self.interface_width = float(np.sqrt(2 * self.mat.capillarity / max(
             self.penalty / penalty_factor, 1e-300)))
         self.order = 2 if getattr(scene.numerics, "scheme", "euler") == "bdf2" else 1
-        self.slip = float(getattr(scene.numerics, "friction_slip", 1e-5)) * H
+        self.slip = float(getattr(scene.numerics, "friction_slip", 1e-7)) * H
         self._setup_dofs()
         self.warnings: list[str] = []
         self._check_physics(stored)

@@ -174,9 +174,10 @@ class Numerics:
                             check=positive)
     max_newton: int = key(30, "Newton iterations before a step is cut", check=integer_at_least(2))
     max_steps: int = key(200000, "time steps before the run stops", check=integer_at_least(1))
-    friction_slip: float = key(1e-5, "slip over which wall friction is mobilised (its elastic "
-                               "regularisation; exact as it → 0), relative to geometry.height",
-                               check=positive)
+    friction_slip: float = key(1e-7, "slip over which wall friction is mobilised (its elastic "
+                               "regularisation; exact as it → 0), relative to geometry.height; "
+                               "keep it well below resistance_stretch (1e-5 biased the "
+                               "transmitted pressure by 7 %)", check=positive)
     resistance_stretch: float = key(2e-4, "stretch over which the friction resistance p_f is "
                                     "mobilised (its elastic regularisation; exact as it → 0)",
                                     check=positive)
