@@ -290,6 +290,15 @@ def test_ring_buckling_property(E_t: float, W_b: float, lam_b: float, w_b: float
     except pf.NoTransformation:
         assert np.min(e.d2phi(np.linspace(*e.domain, 4000))) > -1e-3 * E_t
         return
+    except ValueError as exc:  # soft rings, shallow buckling: p_t < 0, the tangent leaves
+        side = "upper" if "upper edge" in str(exc) else "lower"  # the domain (hypothesis found
+        assert f"{side} edge" in str(exc)                        # E_t = 2e3, λ_b = 0.859)
+        x = np.linspace(*e.domain, 4001)
+        edge = e.domain[1] if side == "upper" else e.domain[0]
+        # genuine: the tangent at the edge cuts the energy, so the true tangent point lies beyond
+        gap = e.phi(x) - (e.phi(edge) + e.dphi(edge) * (x - edge))
+        assert gap.min() < -1e-9 * abs(e.phi(x)).max()
+        return
     assert r.converged
     assert r.p_spinodal_H <= r.p_t <= r.p_spinodal_L
     assert r.lam_H < r.lam_spinodal_H <= r.lam_spinodal_L < r.lam_L
