@@ -11,15 +11,16 @@ several iterations and steps while the residual contracts (:meth:`PlaneModel.ste
 - :class:`SparseLU`: SuperLU (``scipy.sparse.linalg.splu``) with a column ordering, the
   fallback without MKL.
 
-Measured here on the default-cell tangent (``benchmarks/bench_plane.py``, 2 cores, shared):
+Measured here on the default-cell tangent (``benchmarks/bench_plane.py``, 2 cores, shared,
+medians; general unsymmetric factorisation):
 
-=========  =======  ===================  ===============================  ============
-mesh       dofs     SuperLU COLAMD       PARDISO analysis / numeric       solve
-=========  =======  ===================  ===============================  ============
-50×50       7 803   0.14 s               0.04 / 0.02 s (symmetric)        0.014 s
-100×100    30 603   1.6 s                0.18 / 0.13 s (symm.), 0.24 s    0.05 s
-200×200   121 203   10.8 s               0.76 / 0.83 s (symm.), 1.4 s     0.22 s
-=========  =======  ===================  ===============================  ============
+=========  =======  ===================  ===============================  ==============
+mesh       dofs     SuperLU COLAMD       PARDISO analysis+numeric / num.  solve (PARDISO)
+=========  =======  ===================  ===============================  ==============
+50×50       7 803   0.10 s               0.035 / 0.007 s                  0.002 s
+100×100    30 603   1.2 s                0.10 / 0.037 s                   0.011 s
+200×200   121 203   8.0 s                0.59 / 0.27 s                    0.066 s
+=========  =======  ===================  ===============================  ==============
 
 SuperLU with ``MMD_AT_PLUS_A`` (or a geometric nested dissection + ``NATURAL``) was worse
 than COLAMD on this (θ-coupled, indefinite) matrix; GMRES preconditioned by stale SuperLU
