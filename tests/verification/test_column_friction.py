@@ -48,10 +48,10 @@ def test_janssen_transmission_with_the_resistance(resistance_stretch: float) -> 
     cell's column: plates and side walls, c·H = 0.85), before nucleation: the pressure still
     decays as ``p_ram e^{−c x}`` within 1 %, whatever the resistance's elastic stretch ``w``.
 
-    Regression: with the former ``numerics.friction_slip = 1e-5`` (× H) the two elastic
-    regularisations interfered and the transmitted ratio rose to 0.464 (w = 2·10⁻⁴) and
-    0.507 (w = 5·10⁻⁵) against e^{−cH} ≈ 0.43: the friction was not mobilised where the
-    resistance's slider held the strain back.
+    Regression: with the former default ``numerics.friction_slip = 1e-5`` (× H) the two
+    elastic regularisations interfered and the transmitted ratio rose to 0.464 (w = 2·10⁻⁴)
+    and 0.507 (w = 5·10⁻⁵) against e^{−cH} ≈ 0.43; the default is now ``10⁻³ w`` with a
+    resistance (:meth:`phasefront.scenes.sections.Numerics.slip`).
     """
     H = 0.2
     scene = pf.Scene.from_dict({

@@ -24,10 +24,8 @@ RING = {"model": "ring_tangent", "E_t": 60e3, "lam_c": 0.62}
 
 
 def _tight(sc: Scene) -> Scene:
-    """Sharpen the friction regularisation (exact as it → 0) where the scene has the key."""
-    if hasattr(sc.numerics, "friction_slip"):
-        return sc.replace({"numerics.friction_slip": 1e-8})
-    return sc.replace({"numerics.friction_velocity": 1e-6})
+    """Sharpen the friction regularisation (exact as it → 0)."""
+    return sc.replace({"numerics.friction_slip": 1e-8})
 
 
 def _press(m: PlaneModel, d_end: float, steps: int = 8) -> dict:

@@ -94,7 +94,7 @@ class ColumnModel:
             shift = het.amplitude * random_field(self.grid.X, ell, het.seed)
         self.shift = shift
         self.law = LocalLaw(stored, shift, self.eta, self.p_f, sc.numerics.resistance_stretch)
-        self.slip = sc.numerics.friction_slip * sc.geometry.height
+        self.slip = sc.numerics.slip(self.p_f > 0.0) * sc.geometry.height
         if self.mx is not None:
             self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
             self.lam_mid = 0.5 * (self.mx.lam_L + self.mx.lam_H)

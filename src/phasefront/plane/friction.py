@@ -1,9 +1,9 @@
 """Regularised Coulomb friction of the 2D models (non-potential terms of the step).
 
 - Regularised sign: ``sgn_ε(v) = v/√(|v|² + ε²)`` (scalar or in-plane vector), exact as
-  ``ε → 0``; ``ε = s/Δt`` with ``s`` = ``numerics.friction_slip`` (m), i.e. ``sgn(Δu/s)`` of
-  the step's slip — rate-independent like the column's regularisation (older scenes:
-  ``ε = numerics.friction_velocity`` × ram speed).
+  ``ε → 0``; ``ε = s/Δt`` with ``s`` the friction slip (m; ``numerics.friction_slip`` × H,
+  defaulted by :meth:`phasefront.scenes.sections.Numerics.slip`), i.e. ``sgn(Δu/s)`` of the
+  slip from the anchors — rate-independent like the column's regularisation.
 - **Plates** (quasi-2D cell of gap ``t``): a body force per reference area
   ``b = −c_p τ sgn_ε(u̇)``, ``c_p = 2 μ_p K/t`` (1/m), ``τ = J p`` with ``p = −σ_yy`` the axial
   (Cauchy) pressure, so ``τ = −(P Fᵀ)_yy``; the factor ``J`` is the current plate contact area

@@ -131,8 +131,6 @@ class PlaneModel:
         self.mx = self.maxwell if self.maxwell.lam_L is not None else MaxwellData(nan, nan, nan)
         self.penalty = float(penalty_factor) * self._nonconvexity(stored)
         H = float(g.height)
-        v_ram = scene.ram.velocity if scene.ram.velocity is not None else scene.ram.DEFAULT_VELOCITY
-        self.v_ref = float(v_ram)
         self.mat = Material2D(stored, float(np.asarray(p_f)), float(mat.viscosity),
                               float(mat.capillarity), float(mat.shear_modulus), self.penalty,
                               float(getattr(scene.numerics, "resistance_stretch", 2e-4)),
@@ -176,7 +174,7 @@ class PlaneModel:
         self.interface_width = float(np.sqrt(2 * self.mat.capillarity / max(
             self.penalty / penalty_factor, 1e-300)))
         self.order = 2 if getattr(scene.numerics, "scheme", "euler") == "bdf2" else 1
-        self.slip = float(getattr(scene.numerics, "friction_slip", 1e-7)) * H
+        self.slip = float(scene.numerics.slip(self.mat.p_f > 0.0)) * H
         self._setup_dofs()
         self.warnings: list[str] = []
         self._check_physics(stored)
@@ -528,12 +526,8 @@ class PlaneModel:
         J_star, dt_eff = self.history_point(state, dt)
         J_s = state.get("J_s")
         num = self.scene.numerics
-        if hasattr(num, "friction_slip"):
-            # rate-independent: sgn_ε(u̇) with ε = s/Δt is sgn(Δu/s), s = friction_slip × H
-            eps_v = self.slip / dt
-        else:
-            speed = abs(control.rate) if control.rate else self.v_ref
-            eps_v = float(num.friction_velocity) * max(speed, 1e-300)
+        # rate-independent: sgn_ε(u̇) with ε = s/Δt is sgn(Δu/s), s = friction_slip × H
+        eps_v = self.slip / dt
         p_ram = float(control.value) if kind == "pressure" else None
         u = self._predictor(state, dt, kind, control)
         theta = th_n + dt * state["theta_rate"] if "theta_rate" in state else th_n.copy()

@@ -174,10 +174,11 @@ class Numerics:
                             check=positive)
     max_newton: int = key(30, "Newton iterations before a step is cut", check=integer_at_least(2))
     max_steps: int = key(200000, "time steps before the run stops", check=integer_at_least(1))
-    friction_slip: float = key(1e-7, "slip over which wall friction is mobilised (its elastic "
-                               "regularisation; exact as it → 0), relative to geometry.height; "
-                               "keep it well below resistance_stretch (1e-5 biased the "
-                               "transmitted pressure by 7 %)", check=positive)
+    friction_slip: float | None = key(None, "slip over which wall friction is mobilised (its "
+                                      "elastic regularisation; exact as it → 0), relative to "
+                                      "geometry.height (default: 1e-5, or 1e-3 × "
+                                      "resistance_stretch with a friction resistance)",
+                                      check=optional(positive))
     resistance_stretch: float = key(2e-4, "stretch over which the friction resistance p_f is "
                                     "mobilised (its elastic regularisation; exact as it → 0)",
                                     check=positive)
@@ -187,6 +188,22 @@ class Numerics:
                                             "seconds of wall-clock time (none: not by time)", "s",
                                             optional(positive))
 
+
+    def slip(self, resistance: bool) -> float:
+        """``friction_slip`` (relative to the height), defaulted: ``1e-5``, or
+        ``min(1e-5, 10⁻³ resistance_stretch)`` when a friction resistance ``p_f`` acts.
+
+        The two elastic regularisations interfere: friction needs a slip ``s H`` to mobilise,
+        the resistance a stretch ``w``; with ``s`` not well below ``w`` the transmitted
+        pressure comes out too high (paper cell before nucleation, ``p_b/p_ram``: 0.464 at
+        ``s = 10⁻⁵``, ``w = 2·10⁻⁴``; 0.438 at ``s = 10⁻⁶``; 0.4319 at ``s ≤ 10⁻³ w``, the
+        limit; ``tests/verification/test_column_friction.py``). Without a resistance
+        ``s = 10⁻⁵`` is accurate (sharp-interface reference, 0.35 % median) and a smaller ``s``
+        only costs steps (12× at ``10⁻⁷`` in the c·L = 2 benchmark).
+        """
+        if self.friction_slip is not None:
+            return float(self.friction_slip)
+        return min(1e-5, 1e-3 * self.resistance_stretch) if resistance else 1e-5
 
 @dataclass(frozen=True)
 class Output:
