@@ -162,11 +162,14 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
         Ke_all[e, :, :] = Ke
     return power
 
+
 @numba.njit(cache=True, nogil=True, parallel=True)
 def kernel(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
            beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any, du_a: Any,
            du_t: Any, eps: float, dt: float, tangent: bool, scatter: Any, re: Any,
            Ke_all: Any, data: Any, nchunk: int) -> float:
+    """All elements (``nchunk`` parallel chunks), then the serial scatter of ``Ke_all`` into
+    the CSR ``data``; returns the plate friction power (see :func:`.fused.element_system`)."""
     ne, nF, nu = B.shape[0], B.shape[2], B.shape[3]
     nn = N.shape[1]
     nd = nu + nn
@@ -199,8 +202,10 @@ def kernel(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
                     data[scatter[base + a * nd + b]] += Ke_all[e, a, b]
     return plate_power
 
+
 @numba.njit(cache=True, nogil=True, parallel=True)
 def deform(B: Any, cells: Any, u: Any, F: Any, J: Any) -> None:
+    """``F = 1 + B u_e`` and ``J = det F`` at every quadrature point, into ``F``, ``J``."""
     ne, nq, nF, nu = B.shape
     nn = cells.shape[1]
     for e in numba.prange(ne):
