@@ -384,8 +384,8 @@ class PlaneModel:
         d = float(-u[self.ram_nodes, 1] @ self.ram_weights / self.area)
         state: State = {"t": 0.0, "dt": 0.0, "u": u, "theta": theta, "J": J,
                         "u_rate": np.zeros((n, 2)), "theta_rate": np.zeros(n), "d": d,
-                        "ram_displacement": d, "ram_pressure": 0.0, "bottom_pressure": 0.0, "viscous_dissipation": 0.0,
-                        "ram_work": 0.0, "friction_dissipation": 0.0, "plate_friction_work": 0.0,
+                        "ram_displacement": d, "ram_pressure": 0.0, "bottom_pressure": 0.0,
+                        "viscous_dissipation": 0.0, "ram_work": 0.0, "friction_dissipation": 0.0, "plate_friction_work": 0.0,
                         "wall_friction_work": 0.0, "resistance_dissipation": 0.0, "iterations": 0}
         if self.mat.p_f > 0:
             state["J_s"] = J + (self.mat.resistance_stretch if init.state == "maxwell" else 0.0)
