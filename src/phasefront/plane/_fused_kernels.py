@@ -8,7 +8,19 @@ from typing import Any
 import numba
 import numpy as np
 
-__all__ = ["element", "kernel", "deform"]
+__all__ = ["bt_dot", "element", "kernel", "deform"]
+
+
+@numba.njit(cache=True, nogil=True)
+def bt_dot(B: Any, e: int, q: int, a: int, vec: Any, comp: Any, ncomp: Any, nn: int) -> float:
+    """``Σ_i B[e, q, i, a] vec[i]`` over the components dof ``a`` carries (B is block sparse:
+    x dofs ``a < nn`` carry ``comp[0]`` = xx, xy[, θθ]; y dofs ``comp[1]`` = yx, yy)."""
+    cset = 0 if a < nn else 1
+    acc = 0.0
+    for ii in range(ncomp[cset]):
+        i = comp[cset, ii]
+        acc += B[e, q, i, a] * vec[i]
+    return acc
 
 
 @numba.njit(cache=True, nogil=True)
@@ -63,12 +75,7 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
             c4 = 0.5 * shear * beta * I1 * Jb / Jq
         # residual: r_u += w Bᵀ P, r_θ −= H w J N
         for a in range(nu):
-            cset = 0 if a < nn else 1
-            acc = 0.0
-            for ii in range(ncomp[cset]):
-                i = comp[cset, ii]
-                acc += B[e, q, i, a] * P[i]
-            re[e, a] += wq * acc
+            re[e, a] += wq * bt_dot(B, e, q, a, P, comp, ncomp, nn)
         for a in range(nn):
             re[e, nu + a] -= H * wq * Jq * N[q, a]
         if tangent:
@@ -77,29 +84,13 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                     A[i, j] = ((kq + c3) * cof[i] * cof[j] + (sq - c4) * HJ[i, j]
                                - c2 * (F[e, q, i] * cof[j] + cof[i] * F[e, q, j]))
                 A[i, i] += c1
-            # B is block sparse: x dofs (a < nn) carry components comp[0] (xx, xy
-            # [, θθ]), y dofs comp[1] (yx, yy)
             for a in range(nu):
-                cset = 0 if a < nn else 1
-                va = 0.0
                 for j in range(nF):
-                    acc = 0.0
-                    for ii in range(ncomp[cset]):
-                        i = comp[cset, ii]
-                        acc += B[e, q, i, a] * A[i, j]
-                    BA[a, j] = wq * acc
-                for ii in range(ncomp[cset]):
-                    i = comp[cset, ii]
-                    va += B[e, q, i, a] * cof[i]
-                v[a] = wq * va
-            for b in range(nu):
-                cset = 0 if b < nn else 1
-                for a in range(nu):
-                    acc = 0.0
-                    for jj in range(ncomp[cset]):
-                        j = comp[cset, jj]
-                        acc += BA[a, j] * B[e, q, j, b]
-                    Ke[a, b] += acc
+                    BA[a, j] = wq * bt_dot(B, e, q, a, A[:, j], comp, ncomp, nn)
+                v[a] = wq * bt_dot(B, e, q, a, cof, comp, ncomp, nn)
+            for a in range(nu):
+                for b in range(nu):
+                    Ke[a, b] += bt_dot(B, e, q, b, BA[a], comp, ncomp, nn)
             for a in range(nu):
                 for b in range(nn):
                     Ke[a, nu + b] -= H * v[a] * N[q, b]
@@ -126,12 +117,7 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 dtau[2] -= P[2]
                 dtau[3] -= P[3]
                 for b in range(nu):
-                    cset = 0 if b < nn else 1
-                    acc = 0.0
-                    for ii in range(ncomp[cset]):
-                        i = comp[cset, ii]
-                        acc += B[e, q, i, b] * dtau[i]
-                    dtau_du[b] = acc
+                    dtau_du[b] = bt_dot(B, e, q, b, dtau, comp, ncomp, nn)
                 dtau_dth = H * (cof[2] * f2 + cof[3] * f3)
                 dg00 = (1.0 - g0 * g0) / qn
                 dg01 = -g0 * g1 / qn
