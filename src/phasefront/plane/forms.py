@@ -53,6 +53,12 @@ class Material2D:
     resistance_stretch: float
     axisymmetric: bool
 
+    @property
+    def isochoric(self) -> tuple[float, float]:
+        """``(β, m)`` of ``W_s = G/2 (I₁ J^{−β} − m)``: ``(2/3, 3)`` axisymmetric, ``(1, 2)``
+        plane."""
+        return (2.0 / 3.0, 3.0) if self.axisymmetric else (1.0, 2.0)
+
 
 @dataclass
 class PointResponse:
@@ -149,7 +155,7 @@ def point_response(mat: Material2D, F: FloatArray, theta: FloatArray, J_n: Float
          + s[..., None, None] * HJ) if want_tangent else np.zeros(0)
     G = mat.shear_modulus
     if G > 0:
-        beta, m = (2.0 / 3.0, 3.0) if mat.axisymmetric else (1.0, 2.0)
+        beta, m = mat.isochoric
         I1 = (F**2).sum(-1)
         Jb = J ** (-beta)
         if want_energy:

@@ -919,13 +919,15 @@ class PlaneModel:
         if not np.all(np.isfinite(s)):
             return None
         aux: dict[str, Any] = {"J": J}
-        du_a = (u - u_n) / dt
-        du_t = du_a if u_old is None else (u - u_old) / dt
-        beta = 2.0 / 3.0 if mat.axisymmetric else 1.0
+        if self.c_plate > 0:  # nodal slip rates of the plate friction (from its anchors, true)
+            du_a = (u - u_n) / dt
+            du_t = du_a if u_old is None else (u - u_old) / dt
+        else:
+            du_a = du_t = u  # unused without plates
         re, data, power = fused.element_system(
-            geo.B, geo.N, geo.w, F, s, k, J, mat.shear_modulus, beta, self.penalty, self._Ktt,
-            the, self.c_plate, self.mesh.cells, du_a, du_t, eps_v, dt, tangent, self._scatter,
-            self.nnz)
+            geo.B, geo.N, geo.w, F, s, k, J, mat.shear_modulus, mat.isochoric[0], self.penalty,
+            self._Ktt, the, self.c_plate, self.mesh.cells, du_a, du_t, eps_v, dt, tangent,
+            self._scatter, self.nnz)
         if self.c_plate > 0:
             aux["plate_power"] = power
         r = np.bincount(self.edofs.ravel(), weights=re.ravel(), minlength=self.ndof)
