@@ -3,7 +3,8 @@
 - h: the plateau of the frictionless seeded column converges at second order (P1, nodal
   quadrature) to the travelling-wave value.
 - Δt: with the spatial mesh fixed, the plateau error against a tight-tolerance run falls as
-  (number of steps)^−2 for BDF2 and ^−1 for backward Euler.
+  (number of steps)^−2 for BDF2 and ^−1 for backward Euler, with the time error measured in
+  the max norm or the rms (``numerics.error_norm``).
 - The hand-vectorised banded path equals the skfem-assembled weak form with the same (nodal)
   quadrature to the Newton tolerance; with Gauss quadrature (consistent mass) the difference is
   the O(h²) discretisation error.
@@ -48,10 +49,13 @@ def time_reference() -> float:
     return plateau(200, scheme="bdf2", rtol=1e-7)[0]
 
 
-@pytest.mark.parametrize("scheme, order, tolerances", [
-    ("bdf2", 2, (3e-3, 1e-3, 3e-4)), ("euler", 1, (1e-2, 3e-3, 1e-3))])
-def test_time_convergence_order(time_reference, scheme, order, tolerances):
-    pts = [plateau(200, scheme=scheme, rtol=rt) for rt in tolerances]
+@pytest.mark.parametrize("scheme, order, tolerances, norm", [
+    ("bdf2", 2, (3e-3, 1e-3, 3e-4), "max"), ("euler", 1, (1e-2, 3e-3, 1e-3), "max"),
+    # the rms over the column is ~10× below the max at the front (measured: rms at rtol 3e-4
+    # takes the steps of max at 3e-3), hence tolerances 10× lower for the same steps
+    ("bdf2", 2, (3e-4, 1e-4, 3e-5), "rms")])
+def test_time_convergence_order(time_reference, scheme, order, tolerances, norm):
+    pts = [plateau(200, scheme=scheme, rtol=rt, error_norm=norm) for rt in tolerances]
     steps = np.array([s for _, s in pts], dtype=float)
     errs = np.array([abs(p - time_reference) for p, _ in pts])
     slope = -np.polyfit(np.log(steps), np.log(errs), 1)[0]

@@ -28,6 +28,7 @@ from ..errors import NoTransformation, SceneError
 from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
+from ..stepping.time_error import milne_error, reduce_error
 from .frictionless import solve_frictionless_step
 from .grid import Grid
 from .janssen import solve_janssen_step
@@ -322,29 +323,15 @@ class ColumnModel:
         return new
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
-        """Local time error of the step in λ (max over nodes), by Milne's device.
-
-        Backward Euler: ``Δt/(Δt + Δt_n) · max |λ − λ_pred|`` with the linear extrapolation
-        ``λ_pred`` of the last two states. BDF2: ``(2/11) max |λ − λ_pred|`` with the quadratic
-        extrapolation of the last three (the ratio of BDF2's error constant 2/9 to that of the
-        extrapolation, 1, plus its own).
-        """
+        """Local time error of the step in λ over the nodes (``numerics.error_norm``: max or
+        the weighted rms), by Milne's device (:mod:`phasefront.stepping.time_error`): backward
+        Euler from the last two states, BDF2 from the last three. 0 for the first step."""
         if old["dt"] <= 0.0 or "lam_prev" not in old:
             return 0.0
-        t1, t0 = new["t"], old["t"]
-        tm = t0 - old["dt"]
-        if self.order == 2 and "lam_prev" in old and "lam_prev2" in old and older is not None \
-                and older["dt"] > 0.0:
-            tmm = tm - older["dt"]
-            y0, ym, ymm = old["lam"], old["lam_prev"], old["lam_prev2"]
-            l0 = (t1 - tm) * (t1 - tmm) / ((t0 - tm) * (t0 - tmm))
-            lm = (t1 - t0) * (t1 - tmm) / ((tm - t0) * (tm - tmm))
-            lmm = (t1 - t0) * (t1 - tm) / ((tmm - t0) * (tmm - tm))
-            pred = l0 * y0 + lm * ym + lmm * ymm
-            return float(2.0 / 11.0 * np.max(np.abs(new["lam"] - pred)))
-        dt, dt_old = new["dt"], old["dt"]
-        pred = old["lam"] + (dt / dt_old) * (old["lam"] - old["lam_prev"])
-        return float(dt / (dt + dt_old) * np.max(np.abs(new["lam"] - pred)))
+        bdf2 = self.order == 2 and "lam_prev2" in old and older is not None and older["dt"] > 0.0
+        e = milne_error(new["lam"], new["t"], old["lam"], old["t"], old["lam_prev"], old["dt"],
+                        old["lam_prev2"] if bdf2 else None, older["dt"] if bdf2 else None)
+        return reduce_error(e, self.scene.numerics.error_norm, self.grid.weights)
 
     def diagnostics(self, state: State) -> dict[str, float]:
         from ..diagnostics.front import front_crossings, h_fraction

@@ -595,7 +595,8 @@ class PlaneModel:
                 # Without reuse the next iteration factorises the tangent at the accepted point:
                 # assemble it with the full step's residual (one assembly instead of two),
                 # unless the iteration is expected to converge (the last contraction again).
-                want = not reuse and norm * min(1.0, norm / prev_norm) > tol
+                ratio = min(1.0, norm / prev_norm) if np.isfinite(prev_norm) else 1.0
+                want = not reuse and norm * ratio > tol
                 alpha, accepted = 1.0, False
                 for _ls in range(12):
                     ut, tht = u + alpha * du, theta + alpha * dth

@@ -164,8 +164,12 @@ class Numerics:
                       check=one_of("banded", "skfem"))
     scheme: str = key("bdf2", "time integration: bdf2 (variable-step, 2nd order) or euler "
                       "(backward Euler, 1st order)", check=one_of("bdf2", "euler"))
-    rtol: float = key(2e-3, "local time-error tolerance on λ per step (max over nodes)",
+    rtol: float = key(2e-3, "local time-error tolerance on λ per step (in error_norm)",
                       check=positive)
+    error_norm: str = key("max", "norm of the local time error over the nodes (2D: quadrature "
+                          "points): max (every point within rtol) or rms (area-weighted: "
+                          "events at a few points, such as one point nucleating, no longer "
+                          "set the step)", check=one_of("max", "rms"))
     dt_initial: float | None = key(None, "first time step (default from the ram speed)", "s",
                                    optional(positive))
     dt_max: float | None = key(None, "largest time step (default: 1/50 of the run)", "s",
