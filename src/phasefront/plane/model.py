@@ -48,6 +48,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from ..stepping.model import Control, Frame, State, StepOutcome
+from ..stepping.time_error import milne_error, reduce_error
 from . import fused
 from .forms import Material2D, point_response, volumetric_response
 from .friction import dsgn, sgn, vector_sgn
@@ -630,25 +631,18 @@ class PlaneModel:
         return StepOutcome(new, True, it, "", norm)
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
-        """Local time error of the step in ``J`` (max over quadrature points), Milne's device
-        as in the column: backward Euler ``Δt/(Δt + Δt_n) max |J − J_pred|`` with the linear
-        extrapolation of the last two states; BDF2 ``(2/11) max |J − J_pred|`` with the
-        quadratic extrapolation of the last three. 0 for the first step. Compatible with the
-        driver's step-size exponent ``1/(order + 1)``."""
+        """Local time error of the step in ``J`` over the quadrature points
+        (``numerics.error_norm``: max or the area-weighted rms), Milne's device as in the
+        column (:mod:`phasefront.stepping.time_error`): backward Euler from the last two
+        states, BDF2 from the last three. 0 for the first step."""
         if old.get("dt", 0.0) <= 0.0 or "J_prev" not in old:
             return 0.0
-        t1, t0 = new["t"], old["t"]
-        tm = t0 - old["dt"]
-        if self.order == 2 and "J_prev2" in old and older is not None and older.get("dt", 0.0) > 0:
-            tmm = tm - older["dt"]
-            l0 = (t1 - tm) * (t1 - tmm) / ((t0 - tm) * (t0 - tmm))
-            lm = (t1 - t0) * (t1 - tmm) / ((tm - t0) * (tm - tmm))
-            lmm = (t1 - t0) * (t1 - tm) / ((tmm - t0) * (tmm - tm))
-            pred = l0 * old["J"] + lm * old["J_prev"] + lmm * old["J_prev2"]
-            return float(2.0 / 11.0 * np.max(np.abs(new["J"] - pred)))
-        dt, dt_old = new["dt"], old["dt"]
-        pred = old["J"] + (dt / dt_old) * (old["J"] - old["J_prev"])
-        return float(dt / (dt + dt_old) * np.max(np.abs(new["J"] - pred)))
+        bdf2 = (self.order == 2 and "J_prev2" in old and older is not None
+                and older.get("dt", 0.0) > 0)
+        e = milne_error(new["J"], new["t"], old["J"], old["t"], old["J_prev"], old["dt"],
+                        old["J_prev2"] if bdf2 else None,
+                        older["dt"] if bdf2 and older is not None else None)
+        return reduce_error(e, getattr(self.scene.numerics, "error_norm", "max"), self.geo.w)
 
     def _stored_energy(self, state: State) -> float:
         """``∫ [φ_s(J) − aξ(J − 1) + W_s + κ/2 |∇θ|² + H_θ/2 (θ − J)²] dV`` per unit reference

@@ -1,0 +1,58 @@
+"""Local time error of an accepted step (Milne's device) and its norm over the points.
+
+Backward Euler: ``e = Δt/(Δt + Δt_n) |y − y_pred|`` with ``y_pred`` the linear extrapolation
+of the last two states; BDF2: ``e = (2/11) |y − y_pred|`` with the quadratic extrapolation of
+the last three (the ratio of BDF2's error constant 2/9 to that of the extrapolation, 1, plus
+its own). Both are compatible with the driver's step-size exponent ``1/(order + 1)``.
+
+The pointwise error is reduced to one number by ``numerics.error_norm``:
+
+- ``"max"``: ``max_i e_i`` — every node / quadrature point within ``rtol``;
+- ``"rms"``: ``(Σ m_i e_i² / Σ m_i)^{1/2}`` with the integration weights ``m_i`` — the error
+  of the field as a whole. A fast event confined to a few points (a single point nucleating,
+  a slider starting to slip, the last L pocket transforming) no longer sets ``Δt``: for an
+  event of area ``a`` in a domain ``A`` the rms is ``max × (a/A)^{1/2}``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["ERROR_NORMS", "milne_error", "reduce_error"]
+
+FloatArray = NDArray[np.float64]
+
+#: The values of ``numerics.error_norm``.
+ERROR_NORMS = ("max", "rms")
+
+
+def milne_error(y: FloatArray, t: float, y0: FloatArray, t0: float, y1: FloatArray,
+                dt0: float, y2: FloatArray | None = None,
+                dt1: float | None = None) -> FloatArray:
+    """Pointwise local error of the step from ``t0`` to ``t`` (units of ``y``).
+
+    ``y`` the new value at ``t``; ``y0`` at ``t0``, ``y1`` at ``t0 − dt0``, ``y2`` at
+    ``t0 − dt0 − dt1``. Without ``y2`` / ``dt1``: the backward-Euler estimate; with them:
+    BDF2's (see the module docstring).
+    """
+    if y2 is not None and dt1 is not None and dt1 > 0.0:
+        tm = t0 - dt0
+        tmm = tm - dt1
+        l0 = (t - tm) * (t - tmm) / ((t0 - tm) * (t0 - tmm))
+        lm = (t - t0) * (t - tmm) / ((tm - t0) * (tm - tmm))
+        lmm = (t - t0) * (t - tm) / ((tmm - t0) * (tmm - tm))
+        return 2.0 / 11.0 * np.abs(y - (l0 * y0 + lm * y1 + lmm * y2))
+    dt = t - t0
+    return dt / (dt + dt0) * np.abs(y - (y0 + (dt / dt0) * (y0 - y1)))
+
+
+def reduce_error(e: FloatArray, norm: str, weights: FloatArray) -> float:
+    """``max e`` or the weighted root mean square of ``e`` (``weights`` broadcast to ``e``'s
+    shape; integration weights of the points)."""
+    if norm == "max":
+        return float(np.max(e))
+    if norm == "rms":
+        w = np.broadcast_to(weights, e.shape)
+        return float(np.sqrt(np.sum(w * e * e) / np.sum(w)))
+    raise ValueError(f"error norm must be one of {ERROR_NORMS}, got {norm!r}")
