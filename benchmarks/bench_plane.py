@@ -1,12 +1,13 @@
 """Benchmark of the 2D cell model: assembly and linear-solver cost vs mesh size, and a full run.
 
 Usage: ``python benchmarks/bench_plane.py [--sizes 50 100 200] [--run 100] [--paper 100]
-[--orderings]``. Prints, per size ``n × n``: dofs, assembly time (residual + tangent), solve time
+[--set numerics.error_norm=\"rms\" ...] [--orderings]``. Prints, per size ``n × n``: dofs, assembly time (residual + tangent), solve time
 per ordering, peak RSS; with ``--run N`` a whole default-scene stroke at ``N × N`` with the
 minimal adaptive loop (:mod:`phasefront.plane.march`), its wall time, steps, Newton iterations
 and profile; with ``--paper N`` the shipped ``scenes/paper_cell.toml`` (plates, side walls,
 heterogeneity) through its whole stroke with :func:`phasefront.run` at ``N × N`` elements — the
-speed target's scene.
+speed target's scene — with ``--set section.key=<TOML value>`` overriding its keys (the README's
+table of settings: ``numerics.error_norm='"rms"'``, ``material.friction_dissipation=false``).
 """
 
 from __future__ import annotations
@@ -98,7 +99,21 @@ def full_run(n: int, rtol: float, G: float | None) -> None:
           f"alpha={last['alpha']:.3f} rss={rss_mb():.0f}MB  (iterations logged every 10th: {its})")
 
 
-def paper_run(n: int) -> None:
+def parse_setting(text: str) -> tuple[str, str, object]:
+    """``section.key=value`` (value in TOML syntax) → ``(section, key, value)``."""
+    import tomllib
+
+    path, sep, value = text.partition("=")
+    section, dot, key = path.partition(".")
+    if not sep or not dot or not key:
+        raise SystemExit(f"--set expects section.key=value, got {text!r}")
+    try:
+        return section, key, tomllib.loads(f"v = {value}")["v"]
+    except tomllib.TOMLDecodeError as exc:
+        raise SystemExit(f"--set {text!r}: the value is not TOML ({exc}); quote strings") from None
+
+
+def paper_run(n: int, settings: list[tuple[str, str, object]]) -> None:
     import tomllib
     import warnings
     from pathlib import Path
@@ -109,13 +124,16 @@ def paper_run(n: int) -> None:
     d = tomllib.loads(path.read_text())
     d["geometry"].update(elements=n, lateral_elements=n)
     d["output"] = {}  # no files: the solver's time only
+    for section, key, value in settings:
+        d.setdefault(section, {})[key] = value
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # coarse N under-resolves the interface
         r = pf.run(d, progress=False)
     wall = time.perf_counter() - t0
     h = r.history
-    print(f"paper cell n={n}: wall={wall:.1f}s completed={r.completed} steps={len(h['time']) - 1} "
+    label = " ".join(f"{sec}.{k}={v!r}" for sec, k, v in settings)
+    print(f"paper cell n={n}{' (' + label + ')' if label else ''}: wall={wall:.1f}s completed={r.completed} steps={len(h['time']) - 1} "
           f"newton={int(h['newton_iterations'].sum())} (median {np.median(h['newton_iterations']):.0f}) "
           f"alpha={h['alpha'][-1]:.3f} p_ram={h['ram_pressure'][-1]:.0f} rss={rss_mb():.0f}MB", flush=True)
 
@@ -128,6 +146,8 @@ if __name__ == "__main__":
     ap.add_argument("--paper", type=int, default=0, help="scenes/paper_cell.toml at N × N")
     ap.add_argument("--rtol", type=float, default=2e-3)
     ap.add_argument("--G", type=float, default=None, help="material.shear_modulus, Pa")
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="override a key of the paper cell (TOML value), repeatable")
     a = ap.parse_args()
     np.seterr(all="raise", under="ignore")
     for n in a.sizes:
@@ -135,4 +155,4 @@ if __name__ == "__main__":
     if a.run:
         full_run(a.run, a.rtol, a.G)
     if a.paper:
-        paper_run(a.paper)
+        paper_run(a.paper, [parse_setting(t) for t in a.set])
