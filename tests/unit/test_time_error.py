@@ -58,3 +58,21 @@ def test_rms_of_a_local_event_is_max_times_root_of_its_area_fraction():
 def test_scene_rejects_an_unknown_error_norm():
     with pytest.raises(SceneError, match="numerics.error_norm.*'max', 'rms'"):
         pf.Scene.from_dict({"numerics": {"error_norm": "l2"}})
+
+
+def test_step_error_picks_the_estimate_from_the_states():
+    """``step_error`` (what the models call): 0 for the first step, backward Euler without a
+    third state, BDF2 with one — on a quadratic history BDF2's estimate vanishes, Euler's not."""
+    from phasefront.stepping.time_error import step_error
+
+    y, y0, y1, y2 = history(lambda t: 1.0 + POINTS * t - 0.5 * POINTS * t * t)
+    w = np.ones_like(POINTS)
+    new = {"t": T, "y": y}
+    first = {"t": T0, "dt": 0.0, "y": y0}
+    assert step_error(new, first, None, "y", 2, "max", w) == 0.0
+    old = {"t": T0, "dt": DT0, "y": y0, "y_prev": y1, "y_prev2": y2}
+    euler = milne_error(y, T, y0, T0, y1, DT0)
+    assert step_error(new, old, None, "y", 2, "max", w) == pytest.approx(euler.max(), rel=1e-14)
+    assert step_error(new, old, {"dt": DT1}, "y", 1, "rms", w) == pytest.approx(
+        reduce_error(euler, "rms", w), rel=1e-14)
+    assert step_error(new, old, {"dt": DT1}, "y", 2, "max", w) < 1e-14

@@ -28,7 +28,7 @@ from ..errors import NoTransformation, SceneError
 from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
-from ..stepping.time_error import milne_error, reduce_error
+from ..stepping.time_error import step_error
 from .frictionless import solve_frictionless_step
 from .grid import Grid
 from .janssen import solve_janssen_step
@@ -326,12 +326,8 @@ class ColumnModel:
         """Local time error of the step in λ over the nodes (``numerics.error_norm``: max or
         the weighted rms), by Milne's device (:mod:`phasefront.stepping.time_error`): backward
         Euler from the last two states, BDF2 from the last three. 0 for the first step."""
-        if old["dt"] <= 0.0 or "lam_prev" not in old:
-            return 0.0
-        bdf2 = self.order == 2 and "lam_prev2" in old and older is not None and older["dt"] > 0.0
-        e = milne_error(new["lam"], new["t"], old["lam"], old["t"], old["lam_prev"], old["dt"],
-                        old["lam_prev2"] if bdf2 else None, older["dt"] if bdf2 else None)
-        return reduce_error(e, self.scene.numerics.error_norm, self.grid.weights)
+        return step_error(new, old, older, "lam", self.order, self.scene.numerics.error_norm,
+                          self.grid.weights)
 
     def diagnostics(self, state: State) -> dict[str, float]:
         from ..diagnostics.front import front_crossings, h_fraction

@@ -48,7 +48,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from ..stepping.model import Control, Frame, State, StepOutcome
-from ..stepping.time_error import milne_error, reduce_error
+from ..stepping.time_error import step_error
 from . import fused
 from .forms import Material2D, point_response, volumetric_response
 from .friction import dsgn, sgn, vector_sgn
@@ -635,14 +635,8 @@ class PlaneModel:
         (``numerics.error_norm``: max or the area-weighted rms), Milne's device as in the
         column (:mod:`phasefront.stepping.time_error`): backward Euler from the last two
         states, BDF2 from the last three. 0 for the first step."""
-        if old.get("dt", 0.0) <= 0.0 or "J_prev" not in old:
-            return 0.0
-        bdf2 = (self.order == 2 and "J_prev2" in old and older is not None
-                and older.get("dt", 0.0) > 0)
-        e = milne_error(new["J"], new["t"], old["J"], old["t"], old["J_prev"], old["dt"],
-                        old["J_prev2"] if bdf2 else None,
-                        older["dt"] if bdf2 and older is not None else None)
-        return reduce_error(e, getattr(self.scene.numerics, "error_norm", "max"), self.geo.w)
+        return step_error(new, old, older, "J", self.order, self.scene.numerics.error_norm,
+                          self.geo.w)
 
     def _stored_energy(self, state: State) -> float:
         """``∫ [φ_s(J) − aξ(J − 1) + W_s + κ/2 |∇θ|² + H_θ/2 (θ − J)²] dV`` per unit reference

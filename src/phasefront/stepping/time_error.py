@@ -19,7 +19,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ERROR_NORMS", "milne_error", "reduce_error"]
+from .model import State
+
+__all__ = ["ERROR_NORMS", "milne_error", "reduce_error", "step_error"]
 
 FloatArray = NDArray[np.float64]
 
@@ -56,3 +58,19 @@ def reduce_error(e: FloatArray, norm: str, weights: FloatArray) -> float:
         w = np.broadcast_to(weights, e.shape)
         return float(np.sqrt(np.sum(w * e * e) / np.sum(w)))
     raise ValueError(f"error norm must be one of {ERROR_NORMS}, got {norm!r}")
+
+
+def step_error(new: State, old: State, older: State | None, key: str, order: int, norm: str,
+               weights: FloatArray) -> float:
+    """The local error of the accepted step ``old → new`` in the field ``state[key]``, reduced
+    by ``norm`` with ``weights``: BDF2's estimate (``order`` 2) when ``old`` carries
+    ``key_prev2`` and ``older`` a step, else backward Euler's from ``key_prev``; 0 for the first
+    step."""
+    prev, prev2 = f"{key}_prev", f"{key}_prev2"
+    if old.get("dt", 0.0) <= 0.0 or prev not in old:
+        return 0.0
+    dt1 = older.get("dt", 0.0) if older is not None else 0.0
+    bdf2 = order == 2 and prev2 in old and dt1 > 0.0
+    e = milne_error(new[key], new["t"], old[key], old["t"], old[prev], old["dt"],
+                    old[prev2] if bdf2 else None, dt1 if bdf2 else None)
+    return reduce_error(e, norm, weights)
