@@ -192,7 +192,6 @@ class Numerics:
                                             "seconds of wall-clock time (none: not by time)", "s",
                                             optional(positive))
 
-
     def slip(self, resistance: bool) -> float:
         """``friction_slip`` (relative to the height), defaulted: ``1e-5``, or
         ``min(1e-5, 10⁻³ resistance_stretch)`` when a friction resistance ``p_f`` acts.
@@ -208,6 +207,7 @@ class Numerics:
         if self.friction_slip is not None:
             return float(self.friction_slip)
         return min(1e-5, 1e-3 * self.resistance_stretch) if resistance else 1e-5
+
 
 @dataclass(frozen=True)
 class Output:
