@@ -1,12 +1,13 @@
 """Benchmark of the 2D cell model: assembly and linear-solver cost vs mesh size, and a full run.
 
 Usage: ``python benchmarks/bench_plane.py [--sizes 50 100 200] [--run 100] [--paper 100]
-[--set numerics.error_norm=\"rms\" ...] [--orderings]``. Prints, per size ``n × n``: dofs, assembly time (residual + tangent), solve time
-per ordering, peak RSS; with ``--run N`` a whole default-scene stroke at ``N × N`` with the
-minimal adaptive loop (:mod:`phasefront.plane.march`), its wall time, steps, Newton iterations
-and profile; with ``--paper N`` the shipped ``scenes/paper_cell.toml`` (plates, side walls,
-heterogeneity) through its whole stroke with :func:`phasefront.run` at ``N × N`` elements — the
-speed target's scene — with ``--set section.key=<TOML value>`` overriding its keys (the README's
+[--set numerics.error_norm=\"rms\" ...] [--orderings]``. Prints, per size ``n × n``: dofs,
+assembly time (residual + tangent), solve time per ordering, peak RSS; with ``--run N`` a
+whole default-scene stroke at ``N × N`` with the minimal adaptive loop
+(:mod:`phasefront.plane.march`), its wall time, steps, Newton iterations and profile; with
+``--paper N`` the shipped ``scenes/paper_cell.toml`` (plates, side walls, heterogeneity)
+through its whole stroke with :func:`phasefront.run` at ``N × N`` elements — the speed
+target's scene — with ``--set section.key=<TOML value>`` overriding its keys (the README's
 table of settings: ``numerics.error_norm='"rms"'``, ``material.friction_dissipation=false``).
 """
 
@@ -133,7 +134,9 @@ def paper_run(n: int, settings: list[tuple[str, str, object]]) -> None:
     wall = time.perf_counter() - t0
     h = r.history
     label = " ".join(f"{sec}.{k}={v!r}" for sec, k, v in settings)
-    print(f"paper cell n={n}{' (' + label + ')' if label else ''}: wall={wall:.1f}s completed={r.completed} steps={len(h['time']) - 1} "
+    label = f" ({label})" if label else ""
+    print(f"paper cell n={n}{label}: wall={wall:.1f}s completed={r.completed} "
+          f"steps={len(h['time']) - 1} "
           f"newton={int(h['newton_iterations'].sum())} (median {np.median(h['newton_iterations']):.0f}) "
           f"alpha={h['alpha'][-1]:.3f} p_ram={h['ram_pressure'][-1]:.0f} rss={rss_mb():.0f}MB", flush=True)
 
