@@ -19,7 +19,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "energy", "maxwell", "maxwell_all", "MaxwellResult", "NoTransformation", "SceneError",
-    "Scene", "run", "Result", "sweep", "__version__",
+    "Scene", "run", "Result", "sweep", "calibrate", "Calibration", "__version__",
 ]
 
 _LAZY = {
@@ -30,6 +30,8 @@ _LAZY = {
     "run": ("phasefront.simulate", "run"),
     "Result": ("phasefront.result", "Result"),
     "sweep": ("phasefront.sweeps", "sweep"),
+    "calibrate": ("phasefront.calibration", "calibrate"),
+    "Calibration": ("phasefront.calibration", "Calibration"),
 }
 
 

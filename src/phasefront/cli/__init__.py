@@ -24,7 +24,7 @@ __all__ = ["main", "build_parser", "COMMANDS", "command_modules"]
 
 #: Command modules (in this package), each with ``register(subparsers)``, in ``--help`` order.
 COMMANDS: list[str] = ["run_cmd", "validate_cmd", "render_cmd", "maxwell_cmd", "sweep_cmd",
-                        "demo_cmd"]
+                        "demo_cmd", "fit_cmd"]
 
 EPILOG = """\
 examples:
@@ -34,6 +34,7 @@ examples:
   phasefront render out/friction          PNG + GIF from out/friction/frames.pvd
   phasefront maxwell --model ring_buckling --param p_f=1500
   phasefront validate --keys              every scene key, its default and unit
+  phasefront fit curve.csv --scene test.toml --vary W_b,lam_b,p_f --out out/fit
 
 'phasefront COMMAND --help' explains each command."""
 

@@ -1,0 +1,159 @@
+"""Forward models of a fit: predicted ram pressures of each curve for one parameter vector.
+
+:class:`QuasistaticForward` uses the sharp-interface column (:mod:`.quasistatic`; no time
+stepping, milliseconds per evaluation); :class:`SimulationForward` runs the full column
+(:func:`phasefront.run`) at each curve's ram speed. Both return, per curve, the pressure at
+the curve's displacements, NaN where the model cannot produce one (a trial energy without a
+transformation, a run that stopped early, displacements beyond the model's range).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from typing import Any
+
+import numpy as np
+
+from ..energy.base import FloatArray
+from ..errors import NoTransformation
+from .data import PressCurve
+from .parameters import ParameterSpace
+from .quasistatic import QuasistaticColumn
+from .transients import Transients
+
+__all__ = ["QuasistaticForward", "SimulationForward", "friction_coefficient_of"]
+
+
+def friction_coefficient_of(scene: Any) -> float:
+    """``c = μ K P/A`` of the scene's walls, 1/m (physics.md §3), as the column uses it:
+    ``P/A = 4/D`` (round) or ``2(w + t)/(w t)`` (rectangular); 0 without wall friction."""
+    from ..theory.friction import friction_coefficient
+
+    w, g = scene.walls, scene.geometry
+    if w.friction == 0.0:
+        return 0.0
+    if g.diameter is not None:
+        return float(friction_coefficient(w.friction, w.lateral_ratio, diameter=g.diameter))
+    return float(friction_coefficient(w.friction, w.lateral_ratio, width=g.width,
+                                      thickness=g.thickness))
+
+
+class QuasistaticForward:
+    """Ram pressure of the quasi-static sharp-interface column (physics.md §5).
+
+    Each curve's points before its nucleation drop use the L branch alone
+    (``transients[i].metastable``), the others the convexified curve. With ``rate_correction``
+    the front carries the kinetic excess ``η V I/[λ]`` of the scene's viscosity and
+    capillarity at each curve's ram speed (its ``velocity``, else ``ram.velocity``), see
+    :class:`~.quasistatic.QuasistaticColumn`; without capillarity there is none to add.
+    """
+
+    def __init__(self, space: ParameterSpace, curves: list[PressCurve],
+                 transients: list[Transients], rate_correction: bool = True) -> None:
+        self.space = space
+        self.curves = curves
+        self.transients = transients
+        scene = space.scene
+        mat = scene.material
+        self.eta, self.kappa = float(mat.viscosity), float(mat.capillarity)
+        self.rate_correction = bool(rate_correction) and self.kappa > 0
+        v_scene = scene.ram.velocity if scene.ram.mode == "velocity" else None
+        self.velocities = [c.velocity if c.velocity is not None else v_scene for c in curves]
+        if scene.geometry.kind != "column":
+            raise ValueError(f"geometry.kind: the quasi-static method models a column (a die or "
+                             f"cell test as its Janssen column), got {scene.geometry.kind!r}; "
+                             "set geometry.kind = 'column' with the die's diameter or the cell's "
+                             "width and thickness")
+        self.c = friction_coefficient_of(scene)
+        self.height = float(scene.geometry.height)
+        self.p_max = 1.5 * max(float(np.max(c.ram_pressure)) for c in curves)
+        for c in curves:
+            if c.ram_displacement[-1] >= self.height:
+                raise ValueError(f"{c.name}: ram displacement {c.ram_displacement[-1]:g} m "
+                                 f"reaches geometry.height = {self.height:g} m")
+
+    def column(self, x: FloatArray) -> QuasistaticColumn:
+        """The model at parameters ``x`` (raises ValueError / NoTransformation if invalid)."""
+        from ..common_tangent import maxwell
+
+        energy = self.space.energy(x)
+        mx = maxwell(energy)
+        drag = 0.0
+        if self.rate_correction:
+            from ..theory.interface import interface_integral
+
+            drag = float(self.eta * interface_integral(energy, mx, self.kappa) / mx.jump)
+        return QuasistaticColumn(energy, mx, self.c, self.height, self.p_max, front_drag=drag)
+
+    def __call__(self, x: FloatArray) -> list[FloatArray]:
+        try:
+            with np.errstate(all="ignore"):
+                col = self.column(x)
+                return [col.ram_pressure(c.ram_displacement, t.metastable, v)
+                        for c, t, v in zip(self.curves, self.transients, self.velocities)]
+        except (NoTransformation, ValueError, ArithmeticError):
+            return [np.full(c.size, np.nan) for c in self.curves]
+
+
+class SimulationForward:
+    """Ram pressure of full column runs (:func:`phasefront.run`), one per curve.
+
+    Each run uses the curve's ram speed (its ``velocity``, else the scene's) and a stroke just
+    past its last displacement; the history is interpolated linearly at the data's
+    displacements. Warnings of the runs are collected (``warnings``) instead of repeated.
+    """
+
+    def __init__(self, space: ParameterSpace, curves: list[PressCurve]) -> None:
+        from ..scenes.sections import Ram
+
+        self.space = space
+        self.curves = curves
+        self.warnings: list[str] = []
+        self.runs = 0
+        scene = space.scene
+        if scene.geometry.kind != "column":
+            raise ValueError("geometry.kind: method='simulation' runs the column; got "
+                             f"{scene.geometry.kind!r}")
+        self.rams = []
+        for c in curves:
+            v = c.velocity if c.velocity is not None else (
+                scene.ram.velocity if scene.ram.velocity is not None else None)
+            if v is None:
+                raise ValueError(f"{c.name}: the ram speed is unknown: give a 'velocity' entry "
+                                 "or a 'time' column, or ram.velocity in the scene")
+            stroke = float(c.ram_displacement[-1]) * (1 + 1e-6) + 1e-12
+            if stroke >= scene.geometry.height:
+                raise ValueError(f"{c.name}: ram displacement {stroke:g} m reaches "
+                                 f"geometry.height = {scene.geometry.height:g} m")
+            self.rams.append(Ram(velocity=float(v), stroke=stroke))
+
+    def scene(self, x: FloatArray, i: int) -> Any:
+        """The scene of curve ``i`` at parameters ``x``."""
+        sc = self.space.scene_at(x)
+        return dataclasses.replace(sc, ram=self.rams[i], initial=sc.initial,
+                                   output=dataclasses.replace(sc.output, directory=None,
+                                                              vtk=False, plots=False))
+
+    def __call__(self, x: FloatArray) -> list[FloatArray]:
+        from ..simulate import run
+
+        out = []
+        for i, c in enumerate(self.curves):
+            try:
+                scene = self.scene(x, i)
+                with warnings.catch_warnings(record=True) as caught:
+                    warnings.simplefilter("always")
+                    result = run(scene, progress=False)
+                for w in caught:
+                    if str(w.message) not in self.warnings:
+                        self.warnings.append(str(w.message))
+            except (NoTransformation, ValueError, ArithmeticError):
+                out.append(np.full(c.size, np.nan))
+                continue
+            self.runs += 1
+            h = result.history
+            d, p = h["ram_displacement"], h["ram_pressure"]
+            pred = np.interp(c.ram_displacement, d, p, left=np.nan, right=np.nan)
+            out.append(pred)
+        return out
