@@ -93,7 +93,7 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
         biases ``p_t`` upward by about that excess.
     xtol, max_nfev, diff_step
         Passed to :func:`scipy.optimize.least_squares` (defaults: ``1e-12``/``50 (n + 1)``/``1e-7``
-        quasi-static; ``1e-4``/``20 (n + 1)``/``1e-2`` for simulation, whose adaptive time
+        quasi-static; ``1e-3``/``20 (n + 1)``/``5e-2`` for simulation, whose adaptive time
         steps make the model smooth only to about the time tolerance).
     rcond
         Relative singular value below which a parameter combination is undetermined
@@ -132,7 +132,7 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
         found = [find_transients(c.ram_pressure, 0.0) for c in curves]
         forward = SimulationForward(space, curves)
         used = [c.weights > 0 for c in curves]
-        defaults = (1e-4, 20 * (n + 1), 1e-2)
+        defaults = (1e-3, 20 * (n + 1), 5e-2)
     m = int(sum(int(u.sum()) for u in used))
     if m <= n:
         raise ValueError(f"data: {m} usable points for {n} parameters; give more points or fit "

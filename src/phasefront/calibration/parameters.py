@@ -42,12 +42,12 @@ _DOMAIN_FIELDS = {"lam_min", "lam_max"}
 
 def energy_parameters(energy: Energy) -> dict[str, float]:
     """The numeric scalar parameters of an energy family, by name (its dataclass fields)."""
-    if energy.model is None or not dataclasses.is_dataclass(energy):
-        raise ValueError(f"material.energy: {type(energy).__name__} has no named parameters to "
-                         "fit; use a family (ring_buckling, two_parabola, quartic)")
     if energy.model == "tabulated":
         raise ValueError("material.energy: a tabulated energy has no parameters to fit; start "
                          "from a family (ring_buckling, two_parabola, quartic)")
+    if energy.model is None or not dataclasses.is_dataclass(energy):
+        raise ValueError(f"material.energy: {type(energy).__name__} has no named parameters to "
+                         "fit; use a family (ring_buckling, two_parabola, quartic)")
     if energy.batch_shape:
         raise ValueError("material.energy: a batch of energies cannot be fitted; give one")
     out = {}

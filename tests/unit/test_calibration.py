@@ -1,0 +1,183 @@
+"""Calibration: data validation, parameter handling, transients, the result and the CLI verb."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import phasefront as pf
+from phasefront.calibration import load_curves
+from phasefront.calibration.parameters import ParameterSpace
+from phasefront.calibration.transients import find_transients
+
+TRUTH = pf.energy.RingBuckling()
+MX = pf.maxwell(TRUTH)
+HEIGHT = 0.1
+
+
+def curve(n: int = 120, noise: float = 0.0, seed: int = 1) -> dict[str, np.ndarray]:
+    """Frictionless closed form (λ̄ = 1 − d/L; p_t on the plateau), optional relative noise."""
+    d = np.linspace(2e-4, 0.022, n)
+    lam = 1 - d / HEIGHT
+    p = np.where((lam < MX.lam_L) & (lam > MX.lam_H), MX.p_t, TRUTH.pressure(lam))
+    p = p * (1 + noise * np.random.default_rng(seed).standard_normal(n))
+    return {"ram_displacement": d, "ram_pressure": p}
+
+
+def scene(**energy: float) -> pf.Scene:
+    return pf.Scene.from_dict({"geometry": {"height": HEIGHT, "elements": 100},
+                               "material": {"energy": {**TRUTH.to_dict(), **energy}},
+                               "ram": {"velocity": 1e-4}})
+
+
+# -- bad data ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("change, message", [
+    (lambda c: c.pop("ram_pressure"), "missing column 'ram_pressure'"),
+    (lambda c: c["ram_pressure"].__setitem__(7, np.nan), "NaN or infinite values at rows 7"),
+    (lambda c: c["ram_pressure"].__setitem__(3, -5.0), "negative values at rows 3"),
+    (lambda c: c["ram_displacement"].__setitem__(10, 0.0), "not strictly increasing at row 10"),
+])
+def test_bad_data_names_the_problem(change, message):
+    data = curve()
+    change(data)
+    with pytest.raises(ValueError, match=message):
+        load_curves(data)
+
+
+def test_too_few_points_and_no_plateau():
+    short = {k: v[:6] for k, v in curve().items()}
+    with pytest.raises(ValueError, match="too few points: 6"):
+        load_curves(short)
+    # stops on the L branch, before the transformation
+    data = curve()
+    before = data["ram_displacement"] < 0.002
+    with pytest.raises(ValueError, match="no plateau"):
+        load_curves({k: v[before] for k, v in data.items()})
+    # a straight line
+    with pytest.raises(ValueError, match="no plateau"):
+        load_curves({"ram_displacement": data["ram_displacement"],
+                     "ram_pressure": 1e3 + 1e5 * data["ram_displacement"]})
+
+
+def test_bad_data_in_a_list_and_a_csv_names_the_curve(tmp_path: Path):
+    bad = curve()
+    bad["ram_pressure"][0] = np.inf
+    with pytest.raises(ValueError, match=r"data\[1\]: column 'ram_pressure'"):
+        load_curves([curve(), bad])
+    path = tmp_path / "curve.csv"
+    path.write_text("ram_displacement,ram_pressure\n0.001,10\n0.002,oops\n")
+    with pytest.raises(ValueError, match="line 3, column ram_pressure: not a number"):
+        load_curves(path)
+    with pytest.raises(FileNotFoundError, match="data file not found"):
+        load_curves(tmp_path / "missing.csv")
+
+
+def test_curve_from_csv_with_time_gives_the_speed(tmp_path: Path):
+    data = curve()
+    t = data["ram_displacement"] / 2e-4
+    path = tmp_path / "c.csv"
+    np.savetxt(path, np.c_[t, data["ram_displacement"], data["ram_pressure"]], delimiter=",",
+               header="time,ram_displacement,ram_pressure", comments="")
+    (c,) = load_curves(str(path))
+    assert c.velocity == pytest.approx(2e-4)
+    np.testing.assert_allclose(c.ram_pressure, data["ram_pressure"], rtol=1e-15)
+
+
+# -- parameters -------------------------------------------------------------------------------
+def test_parameter_space_names_bounds_and_errors():
+    sp = ParameterSpace.build(scene(), None, "quasistatic")
+    assert sp.names == ("E_t", "lam_c", "W_b", "lam_b", "w_b", "p_f")
+    np.testing.assert_array_equal(sp.scale, np.abs(sp.start))
+    i = sp.names.index("lam_c")
+    assert 0 < sp.lower[i] < sp.upper[i] < 1
+    with pytest.raises(ValueError, match="unknown parameter 'W_x'.*allowed: E_t"):
+        ParameterSpace.build(scene(), ["W_x"], "quasistatic")
+    with pytest.raises(ValueError, match="need method='simulation'"):
+        ParameterSpace.build(scene(), ["material.viscosity"], "quasistatic")
+    sp = ParameterSpace.build(scene(), "W_b, p_f", "simulation", fixed={"lam_b": 0.8})
+    assert sp.names == ("W_b", "p_f")
+    assert sp.energy(sp.start).lam_b == 0.8
+    tied = ParameterSpace.build(
+        pf.Scene.from_dict({"material": {"energy": {"model": "two_parabola", "a": 1.0, "b": 0.8,
+                                                    "c": 50.0, "modulus": 5e3,
+                                                    "modulus_H": 6e3, "smoothing": 20.0}}}),
+        ["a", "b", "c", "modulus"], "quasistatic", tied={"modulus_H": "modulus"})
+    e = tied.energy(np.array([1.0, 0.8, 50.0, 7e3]))
+    assert e.modulus_H == e.modulus == 7e3
+
+
+def test_tabulated_energy_is_refused():
+    lam = np.linspace(0.7, 1.1, 50)
+    tab = pf.energy.Tabulated(lam, TRUTH.phi(lam))
+    with pytest.raises(ValueError, match="tabulated energy has no parameters"):
+        pf.calibrate(curve(), pf.Scene.from_dict({"material": {"energy": tab}}))
+
+
+# -- transients -------------------------------------------------------------------------------
+def test_transients_of_an_overshoot():
+    """A rise, a 10 % drop and its recovery, then a dip at the end."""
+    p = np.r_[np.linspace(100, 220, 30), np.linspace(200, 235, 20), np.linspace(240, 300, 20),
+              [250, 260], np.linspace(305, 400, 10)]
+    t = find_transients(p, drop=0.05)
+    assert t.drops[0][0] == 29
+    first_back = 30 + int(np.flatnonzero(p[30:] >= p[29])[0])
+    assert not t.excluded[first_back] and t.excluded[29] and t.excluded[first_back - 1]
+    r = int(np.flatnonzero(p >= 0.95 * p[29])[0])  # the last 5 % below the peak: left out
+    np.testing.assert_array_equal(t.metastable, np.arange(p.size) < r)
+    assert t.excluded[r:29].all()
+    assert t.excluded[70:72].all() and not t.excluded[72:].any()
+    assert not find_transients(p, drop=0.0).excluded.any()
+
+
+# -- the result, the lazy exports and the CLI --------------------------------------------------
+def test_calibrate_is_exported_lazily_and_reports():
+    assert pf.calibrate is pf.calibration.calibrate
+    assert pf.Calibration.__name__ == "Calibration"
+    cal = pf.calibrate(curve(noise=5e-3), scene(W_b=130.0, lam_b=0.83, p_f=1800.0),
+                       vary=["W_b", "lam_b", "p_f"])
+    assert cal.success and not cal.identifiability.ill_conditioned
+    assert cal.correlation.shape == (3, 3)
+    np.testing.assert_allclose(np.diag(cal.correlation), 1.0)
+    assert cal.scene.material.energy.W_b == cal.parameters["W_b"]
+    assert set(cal.maxwell_stderr) == {"lam_L", "lam_H", "p_t"}
+    d = cal.to_dict()
+    json.dumps(d)
+    assert d["maxwell"]["p_t"]["value"] == pytest.approx(MX.p_t, rel=1e-2)
+    assert "lam_L" in str(cal)
+
+
+def test_plot_writes_a_png(tmp_path: Path):
+    cal = pf.calibrate(curve(noise=5e-3), scene(W_b=130.0), vary=["W_b"])
+    cal.plot(tmp_path / "fit.png")
+    assert (tmp_path / "fit.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cli_fit_round_trip(tmp_path: Path):
+    data = curve(noise=5e-3, seed=4)
+    csv = tmp_path / "curve.csv"
+    np.savetxt(csv, np.c_[data["ram_displacement"], data["ram_pressure"]], delimiter=",",
+               header="ram_displacement,ram_pressure", comments="")
+    toml = tmp_path / "test.toml"
+    scene(W_b=130.0, lam_b=0.83, p_f=1800.0).to_toml(toml)
+    out = tmp_path / "fit"
+    proc = subprocess.run([sys.executable, "-m", "phasefront.cli", "fit", str(csv), "--scene",
+                           str(toml), "--vary", "W_b,lam_b,p_f", "--out", str(out)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    fit = json.loads((out / "fit.json").read_text())
+    assert fit["success"] and set(fit["parameters"]) == {"W_b", "lam_b", "p_f"}
+    p_t = fit["maxwell"]["p_t"]
+    assert abs(p_t["value"] - MX.p_t) <= 3 * p_t["stderr"]
+    refit = pf.Scene.from_toml(out / "scene.toml")
+    assert refit.material.energy.W_b == pytest.approx(fit["parameters"]["W_b"]["value"])
+    assert (out / "fit.png").stat().st_size > 1000
+    assert "p_t" in proc.stdout
+    bad = subprocess.run([sys.executable, "-m", "phasefront.cli", "fit", str(csv), "--scene",
+                          str(toml), "--vary", "nope", "--out", str(out)],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "unknown parameter 'nope'" in bad.stderr
