@@ -170,6 +170,87 @@ NOTEBOOKS: dict[str, list[tuple[str, str]]] = {
          "assert png.stat().st_size > 1000"),
         ("code", "from IPython.display import Image\nImage(filename=str(png))"),
     ],
+    "06_calibration": [
+        ("md", "# 06 — From a press curve to φ: calibration with uncertainties\n\nA press test "
+         "gives the ram pressure against the ram displacement, not φ. `pf.calibrate` fits the "
+         "parameters of an energy family to such a curve — here with the sharp-interface "
+         "column with Janssen wall friction (physics.md §5), no time stepping — and reports "
+         "λ_L, λ_H and p_t with standard errors propagated through the Maxwell construction. "
+         "The curve is synthetic: a column run (`pf.run`) of a known material with 0.5 % noise."),
+        ("code", SETUP + "\nimport warnings"),
+        ("code", "truth = pf.energy.RingBuckling()\n"
+         "mx_true = pf.maxwell(truth)\n"
+         "H = 0.05 if SMALL else 0.1\n"
+         "test = pf.Scene.from_dict({\n"
+         "    'geometry': {'height': H, 'elements': int(2000 * H), 'diameter': 0.025},\n"
+         "    'walls': {'friction': 0.15, 'lateral_ratio': 0.4},\n"
+         "    'material': {'energy': truth, 'capillarity': 0.01},\n"
+         "    'ram': {'velocity': 1e-4, 'stroke': 0.22 * H},\n"
+         "    'output': {'every': 1e5},\n"
+         "})\n"
+         "run = pf.run(test)\n"
+         "h = run.history\n"
+         "d = np.linspace(2e-3 * H, h['ram_displacement'][-1], 300)\n"
+         "rng = np.random.default_rng(16)\n"
+         "p = np.interp(d, h['ram_displacement'], h['ram_pressure']) * (1 + 5e-3 * rng.standard_normal(d.size))\n"
+         "data = {'ram_displacement': d, 'ram_pressure': p, 'velocity': 1e-4}\n"
+         "print(run.stop_reason, f'{run.runtime:.1f} s, {d.size} points')"),
+        ("md", "Start from a wrong guess of the buckling depth and position and of the friction "
+         "resistance; the tangent response (E_t, λ_c, w_b) is taken as known. The nucleation "
+         "overshoot (the column stays on the L branch up to about its spinodal) is found in the "
+         "data and left out; the front's small kinetic excess η V I/[λ] is added from the "
+         "scene's η and κ (`rate_correction=True`)."),
+        ("code", "start = pf.Scene.from_dict({**test.to_dict(), 'material': {**test.to_dict()['material'],\n"
+         "    'energy': {**truth.to_dict(), 'W_b': 120.0, 'lam_b': 0.84, 'p_f': 1700.0}}})\n"
+         "cal = pf.calibrate(data, start, vary=['W_b', 'lam_b', 'p_f'], rate_correction=True)\n"
+         "print(cal)\n"
+         "print(f'runtime {cal.runtime:.2f} s, {cal.nfev} model evaluations')\n"
+         "fig = cal.plot()"),
+        ("md", "The Maxwell data with their error bars, against the truth:"),
+        ("code", "keys = ['lam_L', 'lam_H', 'p_t']\n"
+         "fig, axes = plt.subplots(1, 3, figsize=(10, 3), constrained_layout=True)\n"
+         "for ax, k in zip(axes, keys):\n"
+         "    value, sd = getattr(cal, k)\n"
+         "    ax.errorbar([0], [value], yerr=[3 * sd], fmt='o', capsize=6, label='fit ± 3σ')\n"
+         "    ax.axhline(float(getattr(mx_true, k)), color='k', ls=':', label='truth')\n"
+         "    ax.set_xticks([]); ax.set_title(k)\n"
+         "    assert abs(value - float(getattr(mx_true, k))) <= 3 * sd\n"
+         "axes[0].legend(fontsize=8);\n"
+         "for k in keys:\n"
+         "    v, sd = getattr(cal, k)\n"
+         "    print(f'{k}: {v:.6g} ± {sd:.2g}   (truth {float(getattr(mx_true, k)):.6g}, error {v / float(getattr(mx_true, k)) - 1:+.2e})')"),
+        ("md", "Identifiability: a press curve fixes λ_L, λ_H and p_t, not every RingBuckling "
+         "parameter. Fitting all six from this curve warns and names the undetermined "
+         "combinations (`fixed=` or `vary=` is the remedy); the singular values of the "
+         "Jacobian say how weak they are."),
+        ("code", "with warnings.catch_warnings(record=True) as caught:\n"
+         "    warnings.simplefilter('always')\n"
+         "    all6 = pf.calibrate(data, start, rate_correction=True)\n"
+         "print([str(w.message)[:160] for w in caught])\n"
+         "print(all6.identifiability.report())"),
+        ("md", "The fitted scene is re-runnable: here the fitted material in a small quasi-2D "
+         "cell with plate friction (laterally uniform, so before nucleation it is Janssen's "
+         "column with `c_p = 2 μ_p K/t`, and the quasi-static model of the fit predicts its ram "
+         "pressure). The mesh (5 mm elements) is far too coarse for a front and a few per cent "
+         "stiffer than the column on the L branch; it only shows the fitted material in 2D."),
+        ("code", "from phasefront.calibration import QuasistaticColumn\n"
+         "cell = pf.Scene.from_dict({\n"
+         "    'geometry': {'kind': 'cell', 'height': 0.05, 'width': 0.05, 'thickness': 0.0019,\n"
+         "                 'elements': 10, 'lateral_elements': 4},\n"
+         "    'material': {'energy': cal.energy, 'capillarity': 0.01},\n"
+         "    'walls': {'plate_friction': 0.01},\n"
+         "    'ram': {'velocity': 1e-3, 'stroke': 0.001},\n"
+         "})\n"
+         "with warnings.catch_warnings():\n"
+         "    warnings.simplefilter('ignore')  # the coarse mesh is under-resolved for a front\n"
+         "    r2 = pf.run(cell)\n"
+         "c_p = 2 * 0.01 * cell.walls.lateral_ratio / 0.0019\n"
+         "model = QuasistaticColumn(cal.energy, cal.maxwell, c_p, 0.05, p_max=1e4)\n"
+         "d2, p2 = r2.history['ram_displacement'][-1], r2.history['ram_pressure'][-1]\n"
+         "p_model = float(model.ram_pressure(np.array([d2]), metastable=True)[0])\n"
+         "print(r2.stop_reason, f'{r2.runtime:.1f} s; 2D ram pressure {p2:.1f} Pa, quasi-static column {p_model:.1f} Pa')\n"
+         "assert abs(p2 / p_model - 1) < 0.05"),
+    ],
 }
 
 
