@@ -118,6 +118,24 @@ def test_tabulated_energy_is_refused():
         pf.calibrate(curve(), pf.Scene.from_dict({"material": {"energy": tab}}))
 
 
+def test_a_trial_without_transformation_gets_a_large_residual():
+    """A convex trial energy (shallow buckling) is not an error inside the fit: the forward
+    model returns NaN, which the fit turns into a large residual; a convex *start* is refused."""
+    from phasefront.calibration.data import load_curves as load
+    from phasefront.calibration.forward import QuasistaticForward
+    from phasefront.calibration.transients import find_transients as find
+
+    curves = load(curve())
+    space = ParameterSpace.build(scene(), ["W_b"], "quasistatic")
+    fw = QuasistaticForward(space, curves, [find(c.ram_pressure) for c in curves])
+    assert np.isfinite(fw(np.array([150.0]))[0]).all()
+    with pytest.raises(pf.NoTransformation):
+        pf.maxwell(space.energy(np.array([5.0])))
+    assert np.isnan(fw(np.array([5.0]))[0]).all()
+    with pytest.raises(ValueError, match="starting energy has no transformation"):
+        pf.calibrate(curve(), scene(W_b=5.0), vary=["W_b"])
+
+
 # -- transients -------------------------------------------------------------------------------
 def test_transients_of_an_overshoot():
     """A rise, a 10 % drop and its recovery, then a dip at the end."""

@@ -123,6 +123,14 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
     curves = load_curves(data)
     space = ParameterSpace.build(sc, vary, method, fixed=fixed, bounds=bounds, tied=tied)
     n = len(space.names)
+    from ..common_tangent import maxwell
+    from ..errors import NoTransformation
+
+    try:
+        maxwell(space.energy(space.start))
+    except NoTransformation as exc:
+        raise ValueError(f"material.energy: the starting energy has no transformation ({exc}); "
+                         "start from a nonconvex φ") from None
     if method == "quasistatic":
         found = [find_transients(c.ram_pressure, float(transients or 0.0)) for c in curves]
         forward: Any = QuasistaticForward(space, curves, found, rate_correction)
@@ -168,8 +176,6 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
         corr = cx / np.outer(sd, sd)
 
     energy = space.energy(x)
-    from ..common_tangent import maxwell
-
     mx = maxwell(energy)
     energy_idx = [i for i, nme in enumerate(space.names) if nme not in KINETIC]
 

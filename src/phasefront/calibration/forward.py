@@ -101,7 +101,10 @@ class SimulationForward:
 
     Each run uses the curve's ram speed (its ``velocity``, else the scene's) and a stroke just
     past its last displacement; the history is interpolated linearly at the data's
-    displacements. Warnings of the runs are collected (``warnings``) instead of repeated.
+    displacements. Warnings of the runs are collected (``warnings``) instead of repeated, and
+    the runs' log lines are held back. The model is smooth in the parameters only to about the
+    column's time tolerance (adaptive steps): with the default ``numerics.rtol`` η comes out
+    to ~2 % from curves whose kinetic excess is a few per cent of ``p_t``.
     """
 
     def __init__(self, space: ParameterSpace, curves: list[PressCurve]) -> None:
@@ -136,8 +139,19 @@ class SimulationForward:
                                                               vtk=False, plots=False))
 
     def __call__(self, x: FloatArray) -> list[FloatArray]:
+        import logging
+
         from ..simulate import run
 
+        log = logging.getLogger("phasefront")
+        level = log.level
+        log.setLevel(max(level, logging.WARNING))  # no nucleation/stop lines for every run
+        try:
+            return self._runs(x, run)
+        finally:
+            log.setLevel(level)
+
+    def _runs(self, x: FloatArray, run: Any) -> list[FloatArray]:
         out = []
         for i, c in enumerate(self.curves):
             try:
