@@ -4,10 +4,12 @@ Least squares with :func:`scipy.optimize.least_squares` (trust-region reflective
 finite-difference Jacobian) on the weighted residuals
 ``r_i = √w_i (p_model(d_i) − p_i)/p_s`` (``p_s`` the median data pressure), in the scaled
 parameters ``z = x/s`` of :class:`~.parameters.ParameterSpace`. Bounds keep φ's parameters
-physical; a trial energy that has *no transformation* (convex, :class:`~phasefront.NoTransformation`),
-or that the model cannot evaluate, is not refused by the bounds but gets a large residual
-(``10 p_s`` at every point), so the trust region rejects the step and shrinks — the fit never
-crashes on one. Uncertainties and identifiability: :mod:`.uncertainty`.
+physical (positive moduli, widths, depths, resistances; stretches in range). A trial energy
+that has *no transformation* (convex, :class:`~phasefront.NoTransformation`) or that the model
+cannot evaluate is not kept out by the bounds: it gets a large residual (``10 p_s`` at every
+point), so the trust region rejects the step and shrinks — the fit never crashes on one. A
+convex *starting* energy is refused with a ValueError. Uncertainties and identifiability:
+:mod:`.uncertainty`.
 """
 
 from __future__ import annotations
@@ -49,7 +51,8 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
               method: str = "quasistatic", *, fixed: Mapping[str, float] | None = None,
               tied: Mapping[str, str] | None = None,
               bounds: Mapping[str, tuple[float, float]] | None = None,
-              transients: float | None = 0.05, rate_correction: bool = False, xtol: float | None = None,
+              transients: float | None = 0.05, rate_correction: bool = False,
+              xtol: float | None = None,
               max_nfev: int | None = None, diff_step: float | None = None,
               rcond: float | None = None) -> Calibration:
     """Fit the scene's energy (and, by simulation, its kinetics) to press curves.

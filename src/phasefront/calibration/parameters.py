@@ -105,7 +105,8 @@ class ParameterSpace:
         fixed = dict(fixed or {})
         for name in fixed:
             if name not in allowed:
-                raise ValueError(f"fixed: unknown parameter {name!r}; allowed: {', '.join(allowed)}")
+                raise ValueError(f"fixed: unknown parameter {name!r}; allowed: "
+                                 f"{', '.join(allowed)}")
         tied = dict(tied or {})
         for dep, src in tied.items():
             if dep not in params or src not in params:

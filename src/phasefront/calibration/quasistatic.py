@@ -73,7 +73,8 @@ class _Table:
 
 
 def _branch_table(energy: Energy, lam: FloatArray, psi_start: float) -> tuple[FloatArray, ...]:
-    """Nodes of one branch, ``lam`` decreasing (pressure increasing): ``u_k``, ``Ψ_k``, ``1/λ_k``."""
+    """Nodes of one branch, ``lam`` decreasing (pressure increasing): ``u_k``, ``Ψ_k``,
+    ``1/λ_k``."""
     a, b = lam[:-1], lam[1:]
     s = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * _GL_X[None, :]
     with np.errstate(all="ignore"):
