@@ -14,6 +14,7 @@ convex *starting* energy is refused with a ValueError. Uncertainties and identif
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import warnings
 from collections.abc import Mapping, Sequence
@@ -23,14 +24,16 @@ from typing import Any
 import numpy as np
 from scipy.optimize import least_squares
 
+from ..common_tangent import maxwell
 from ..energy.base import FloatArray
+from ..errors import NoTransformation
 from ..scenes import Scene
 from .data import load_curves
 from .forward import QuasistaticForward, SimulationForward
 from .parameters import KINETIC, ParameterSpace
 from .result import Calibration
 from .transients import find_transients
-from .uncertainty import IllConditionedFit, covariance, propagate
+from .uncertainty import RCOND, Identifiability, IllConditionedFit, covariance, propagate
 
 __all__ = ["calibrate"]
 
@@ -126,9 +129,6 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
     curves = load_curves(data)
     space = ParameterSpace.build(sc, vary, method, fixed=fixed, bounds=bounds, tied=tied)
     n = len(space.names)
-    from ..common_tangent import maxwell
-    from ..errors import NoTransformation
-
     try:
         maxwell(space.energy(space.start))
     except NoTransformation as exc:
@@ -172,7 +172,7 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
     x = sol.x * space.scale
     pred = forward(x)
     res = residuals_of(pred)
-    cz, s2, ident = covariance(sol.jac, res, space.names, rcond or _default_rcond())
+    cz, s2, ident = covariance(sol.jac, res, space.names, RCOND if rcond is None else rcond)
     cx = cz * np.outer(space.scale, space.scale)
     sd = np.sqrt(np.maximum(np.diag(cx), 0.0))
     with np.errstate(all="ignore"):
@@ -180,30 +180,7 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
 
     energy = space.energy(x)
     mx = maxwell(energy)
-    energy_idx = [i for i, nme in enumerate(space.names) if nme not in KINETIC]
-
-    def maxwell_of(zz: FloatArray) -> FloatArray:
-        full = sol.x.copy()
-        full[energy_idx] = zz
-        try:
-            r = maxwell(space.energy(full * space.scale))
-        except ValueError:  # NoTransformation included: a step across the nonconvexity's edge
-            return np.full(3, np.nan)
-        return np.array([r.lam_L, r.lam_H, r.p_t])
-
-    if energy_idx:
-        from .uncertainty import Identifiability
-
-        sub = Identifiability(ident.singular_values, ident.combinations[:, energy_idx],
-                              ident.undetermined, ident.condition,
-                              tuple(space.names[i] for i in energy_idx), ident.rcond)
-        cy, sens = propagate(maxwell_of, sol.x[energy_idx], cz[np.ix_(energy_idx, energy_idx)],
-                             sub)
-    else:
-        cy, sens = np.zeros((3, 3)), np.zeros((len(ident.undetermined), 3))
-    ident = type(ident)(ident.singular_values, ident.combinations, ident.undetermined,
-                        ident.condition, ident.names, ident.rcond,
-                        [list(map(float, s)) for s in sens])
+    cy, ident = _maxwell_covariance(space, sol.x, cz, ident)
     diffs = np.concatenate([(pr - c.ram_pressure)[u] for c, u, pr in zip(curves, used, pred)])
     rms = float(np.sqrt(np.mean(diffs**2))) if np.all(np.isfinite(diffs)) else float("nan")
     message = str(sol.message)
@@ -231,8 +208,25 @@ def calibrate(data: Any, scene: Any, vary: Sequence[str] | str | None = None,
         fixed=dict(space.fixed), tied=dict(space.tied))
 
 
-def _default_rcond() -> float:
-    from .uncertainty import RCOND
+def _maxwell_covariance(space: ParameterSpace, z: FloatArray, cz: FloatArray,
+                        ident: Identifiability) -> tuple[FloatArray, Identifiability]:
+    """``C_y`` of ``(λ_L, λ_H, p_t)`` by :func:`.uncertainty.propagate` over the energy's
+    parameters, and ``ident`` with the Maxwell sensitivity of its undetermined combinations."""
+    idx = [i for i, name in enumerate(space.names) if name not in KINETIC]
+    if not idx:
+        return np.zeros((3, 3)), ident
 
-    return RCOND
+    def maxwell_of(zz: FloatArray) -> FloatArray:
+        full = z.copy()
+        full[idx] = zz
+        try:
+            r = maxwell(space.energy(full * space.scale))
+        except ValueError:  # NoTransformation included: a step across the nonconvexity's edge
+            return np.full(3, np.nan)
+        return np.array([r.lam_L, r.lam_H, r.p_t])
+
+    sub = dataclasses.replace(ident, combinations=ident.combinations[:, idx],
+                              names=tuple(space.names[i] for i in idx))
+    cy, sens = propagate(maxwell_of, z[idx], cz[np.ix_(idx, idx)], sub)
+    return cy, dataclasses.replace(ident, maxwell_sensitivity=[list(map(float, r)) for r in sens])
 
