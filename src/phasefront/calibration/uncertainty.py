@@ -89,10 +89,14 @@ class Identifiability:
         return out
 
     def report(self) -> str:
-        """A few lines: the singular values and the undetermined combinations."""
+        """A few lines: the singular values, the best-determined and the undetermined
+        combinations."""
         rel = self.singular_values / self.singular_values[0] if self.singular_values.size else []
         lines = [f"condition number {self.condition:.3g}; relative singular values "
                  + ", ".join(f"{s:.2g}" for s in rel)]
+        best = [k for k in range(min(2, len(rel))) if k not in self.undetermined]
+        if best:
+            lines.append("best determined: " + "; ".join(self.describe(k) for k in best))
         for j, k in enumerate(self.undetermined):
             sens = self.maxwell_sensitivity[j] if j < len(self.maxwell_sensitivity) else None
             extra = (f" (λ_L, λ_H, p_t change by {sens[0]:.1e}, {sens[1]:.1e}, {sens[2]:.1e} "
