@@ -27,7 +27,7 @@ pressure at ``λ̄``. The reference it is checked against is
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -126,6 +126,11 @@ class QuasistaticColumn:
     p_max: float
     nodes: int = 240
     front_drag: float = 0.0
+    #: Poured stretch at rest (1, or λ_0 < 1 where p = 0 if the energy is in tension at 1).
+    lam_r: float = field(init=False)
+    #: Compaction onset ``max(−φ'(1), 0)``, Pa.
+    p_r: float = field(init=False)
+    _tables: dict[str, _Table] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         mx, e = self.mx, self.energy
@@ -154,10 +159,10 @@ class QuasistaticColumn:
         """The Hermite table of ``Ψ``: convexified, or (``metastable``) the L branch alone up to
         just below its spinodal (a column that has not nucleated)."""
         key = "L" if metastable else "convex"
-        if key in self._tables:  # type: ignore[attr-defined]
-            return self._tables[key]  # type: ignore[attr-defined,no-any-return]
+        if key in self._tables:
+            return self._tables[key]
         mx, n = self.mx, self.nodes
-        lam_r, p_r = self.lam_r, self.p_r  # type: ignore[attr-defined]
+        lam_r, p_r = self.lam_r, self.p_r
         lam_end = mx.lam_spinodal_L + 1e-3 * (mx.lam_L - mx.lam_spinodal_L) if metastable \
             else mx.lam_L
         # L branch: λ_r … λ_end (cosine spacing refines both ends); start near p = 0 if p_r = 0
@@ -192,7 +197,7 @@ class QuasistaticColumn:
             m0 = np.r_[1 / lam_r, m0]
             m1 = np.r_[1 / lam_r, m1]
         tab = _Table(u0, u1, p0, p1, m0, m1)
-        self._tables[key] = tab  # type: ignore[attr-defined]
+        self._tables[key] = tab
         return tab
 
     # -- the curve --------------------------------------------------------------------------
@@ -223,7 +228,7 @@ class QuasistaticColumn:
 
     def _solve(self, d: FloatArray, metastable: bool, v: float = 0.0) -> FloatArray:
         L, c = float(self.height), float(self.c)
-        lam_r, p_r = self.lam_r, self.p_r  # type: ignore[attr-defined]
+        lam_r, p_r = self.lam_r, self.p_r
         ell = L - d
         if c * L < _FRICTIONLESS:
             return self._uniform(1.0 - d / L, metastable, v)
@@ -274,7 +279,7 @@ class QuasistaticColumn:
         """Pressure of a uniform (frictionless) column at mean stretch ``λ̄``: the plateau is
         ``p_t + front_drag · v/[λ]`` (physics.md §4)."""
         e, mx = self.energy, self.mx
-        p_r = self.p_r  # type: ignore[attr-defined]
+        p_r = self.p_r
         with np.errstate(all="ignore"):
             p = e.pressure(lam_bar)
         if not metastable:
