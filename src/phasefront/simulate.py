@@ -1,7 +1,10 @@
 """``run(scene)``: build the model, drive it through the ram protocol, keep and write results.
 
-Files (only with ``output.directory``): ``scene.toml`` (a copy), ``history.csv`` (rewritten
-atomically every few seconds and at the end), ``summary.json``, ``checkpoint.npz`` (every
+Files (only with ``output.directory``): ``scene.toml`` (a copy; an energy without a
+scene-file form, such as a ``Custom``, is recorded sampled into a ``tabulated`` entry, with a
+comment and one ``UserWarning`` naming ``material.energy``, see :mod:`phasefront.scenes.record`),
+``history.csv`` (rewritten atomically every few seconds and at the end), ``summary.json``,
+``checkpoint.npz`` (every
 ``numerics.checkpoint_every`` steps, at the end and on interruption), and with ``output.vtk``
 ``frames.pvd`` + ``frames_NNNNN.vtu``. SIGINT/SIGTERM finish the current step, write everything
 and return with ``stop_reason = "interrupted"`` (a second signal during the same step aborts at
@@ -24,6 +27,7 @@ import signal
 import sys
 import threading
 import time as _time
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -35,6 +39,7 @@ from .loading.ram import ram_from_scene
 from .result import Result
 from .scenes import Scene
 from .scenes.physics import validate_physics
+from .scenes.record import record_scene
 from .stepping.driver import DriverState, StepControls, _row, drive
 from .stepping.model import Model
 from .stepping.trackers import (CheckpointTracker, EventTracker, HistoryTracker, ProgressTracker,
@@ -122,7 +127,10 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
         raise SceneError("output.directory", "resume needs a run directory")
     tic = _time.perf_counter()
     model = build_model(scene)
-    scene_toml = scene.to_toml() if outdir is not None else ""
+    record = record_scene(scene) if outdir is not None else None
+    scene_toml = record.text if record is not None else ""
+    if record is not None and record.warning:
+        warnings.warn(record.warning, UserWarning, stacklevel=2)
 
     history_rows: list[dict[str, float]] = []
     restored_snapshots: list[Any] = []
@@ -161,7 +169,10 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     if outdir is not None:
         outdir.mkdir(parents=True, exist_ok=True)
         if not resume:
-            scene.to_toml(outdir / "scene.toml")
+            from .io.atomic import atomic_write_text
+
+            assert record is not None
+            atomic_write_text(outdir / "scene.toml", record.annotated)
     # On resume keep only frames and snapshots up to the last output time reached (and the
     # initial state): one taken at the interruption time is not part of an uninterrupted run.
     keep_until = None

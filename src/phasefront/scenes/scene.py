@@ -103,15 +103,24 @@ class Scene:
 
     # -- serialisation ----------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """Nested plain tables (the energy as its ``{model = ...}`` table)."""
+        """Nested plain tables (the energy as its ``{model = ...}`` table).
+
+        An energy without a scene-file form (a ``Custom``) raises :class:`SceneError`; a run
+        directory records it sampled instead (:func:`phasefront.scenes.record.record_scene`).
+        """
+        try:
+            energy = self.material.energy.to_dict()
+        except TypeError as exc:
+            raise SceneError("material.energy", f"cannot be written to a file: {exc}") from None
+        return self.tables(energy)
+
+    def tables(self, energy: dict[str, Any]) -> dict[str, Any]:
+        """Nested plain tables with ``energy`` as the ``material.energy`` table."""
         out: dict[str, Any] = {}
         for name in SECTIONS:
             table = section_to_dict(getattr(self, name))
             if name == "material":
-                try:
-                    table["energy"] = self.material.energy.to_dict()
-                except TypeError as exc:
-                    raise SceneError("material.energy", f"cannot be written to a file: {exc}") from None
+                table["energy"] = energy
             out[name] = table
         return out
 
