@@ -3,7 +3,7 @@
 Order: the Maxwell construction (``bench_maxwell.py``, if present), the column work–precision,
 scaling and friction benchmarks (``bench_column.py``), the 2D cell (``bench_plane.py``, if
 present), the parameter sweep (``bench_sweep.py``, if present), and the stability stress test
-(``bench_stress.py``). Each runs in its own subprocess with the thread variables pinned to 1
+(``bench_stress.py``, the column; ``bench_stress_plane.py``, the 2D models). Each runs in its own subprocess with the thread variables pinned to 1
 (set here before anything imports numpy); their output is streamed and each script saves JSON
 (+ PNG) under ``benchmarks/results/``. ``--quick`` runs the reduced versions (about 2 minutes
 on an idle 2-core machine).
@@ -131,6 +131,17 @@ def summary_table(quick: bool) -> str:
                      f"{len(stop)} stopped with a reason, {len(fails)} failures"
                      + (f" ({', '.join(r['name'] for r in fails)})" if fails else "")
                      + " | 0 failures |")
+    st2 = _load("bench_stress_plane_reduced" if quick else "bench_stress_plane")
+    if st2:
+        rows = st2["rows"]
+        fails = [r for r in rows if str(r.get("verdict", "")).startswith("FAIL")]
+        conv = [r for r in rows if r.get("verdict") == "converged"]
+        stop = [r for r in rows if r.get("verdict") == "stopped"]
+        lines.append(f"| 2D stability stress matrix ({len(rows)} runs, "
+                     f"{_f(st2.get('total_s'), '.0f')} s) | {len(conv)} converged, "
+                     f"{len(stop)} stopped with a reason, {len(fails)} failures"
+                     + (f" ({', '.join(r['name'] for r in fails)})" if fails else "")
+                     + " | 0 failures |")
     lines.append("")
     lines.append(common.machine_line())
     return "\n".join(lines)
@@ -150,6 +161,8 @@ def main(argv: list[str] | None = None) -> int:
                                     else ["--sizes", "50", "100", "200", "--run", "50", "--paper", "100"])
     status["bench_sweep.py"] = _run("bench_sweep.py", ["--points", "4"] if args.quick else [])
     status["bench_stress.py"] = _run("bench_stress.py", q)
+    status["bench_stress_plane.py"] = _run("bench_stress_plane.py",
+                                           ["--reduced"] if args.quick else [])
     text = summary_table(args.quick)
     common.RESULTS.mkdir(parents=True, exist_ok=True)
     (common.RESULTS / "table.md").write_text(text + "\n")

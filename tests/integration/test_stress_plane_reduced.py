@@ -1,0 +1,71 @@
+"""The reduced 2D stability matrix (benchmarks/bench_stress_plane.py, ``REDUCED``) in CI.
+
+Issue 14 item 5. Every case either converges — mass to 1e-10 (round-off invariant), energy
+residual ≤ 2e-2 of the ram work (the budget identity; README: 1e-3–4e-2 in 2D depending on
+h/δ), and for the laterally uniform cases the plateau of the 1D column with the same φ within
+1 % (physics.md §9: a laterally uniform 2D run is the column) — or stops with a reason that
+names its cause. None may return NaN/inf, raise, or end in a tiny-Δt dead end (< 1e-9 of the
+run) whose reason does not say which term failed. ``make bench`` (``run_all.py``) runs the full
+matrix; ``python benchmarks/bench_stress_plane.py --reduced`` runs this subset by hand.
+
+The cases marked ``xfail`` fail on the code before issue 14 items 1–4 land (the lead removes
+the marks after merging): the uniform cell with G > 0 has its own Maxwell data (φ + W_s, item
+1); the paper-size cell with plates has its bottom in tension and the plates pull, ending in a
+line-search dead end with no term named (items 2 and 4).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+import bench_stress_plane as bench  # noqa: E402
+
+pytestmark = pytest.mark.timeout(600)
+
+#: cases that fail on the code before issue 14 items 1–4, and why
+KNOWN = {
+    "uniform cell G=300": "fixed by issue-14 item 1: today the 2D model's uniaxial energy is "
+                          "φ + G/2 (1 − J)²/J, so its plateau is ~5 % above the column's",
+    "paper cell, tension start, mu=0.2, mu_p=0.1": "fixed by issue-14 items 2/4: plates pull "
+                          "where the bottom is in tension; line-search dead end at Δt ≈ 5e-11 s "
+                          "without the failing term named",
+    "paper cell, stress-free, mu_p=0.1": "fixed by issue-14 items 2/4: plates pull where the "
+                          "bottom is in tension; line-search dead end at Δt ≈ 2e-11 s without "
+                          "the failing term named",
+}
+
+CASES = [pytest.param(c, id=c["name"], marks=[pytest.mark.xfail(strict=False,
+                                                                reason=KNOWN[c["name"]])]
+                      if c["name"] in KNOWN else [])
+         for c in bench.CASES if c["name"] in bench.REDUCED]
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_stress_plane_case(case: dict) -> None:
+    row = bench.run_case(case)
+    assert not row["verdict"].startswith("FAIL"), row
+    assert row["finite"], row
+    assert row["verdict"] in ("converged", "stopped")
+    if row["verdict"] == "stopped":
+        assert bench._diagnosed(row["stop_reason"]), row
+    else:
+        assert row["mass_error"] <= bench.MASS_TOL and row["energy_rel"] <= bench.ENERGY_TOL
+    if case["theory"] == "column":  # the theory cases must be checked against the column
+        assert row["theory_err"] is not None and row["theory_err"] <= bench.THEORY_TOL, row
+
+
+def test_reduced_covers_every_geometry_and_energy() -> None:
+    """The CI subset spans the cell, the die and a gmsh mesh, and every energy family."""
+    chosen = [c for c in bench.CASES if c["name"] in bench.REDUCED]
+    kinds = {c["kind"] for c in chosen}
+    assert {"cell", "die", "mesh-die"} <= kinds
+    energies = {type(bench.build_scene(c).material.energy).__name__ for c in chosen}
+    assert {"RingBuckling", "Tabulated", "TwoParabola", "Custom", "Quartic"} <= energies, energies
+    assert np.isfinite(bench.critical_G(bench.RING))
