@@ -8,18 +8,20 @@ applies, the right answer (a laterally uniform slip cell or die = the 1D column 
 budget (``max_steps``) or a failure that names its cause (a term: wall friction, plates,
 resistance, nucleation, element inversion, the energy's domain; see :data:`DIAGNOSES`).
 A case **FAILS** on NaN/inf in the history, an exception, a stop without a reason, or a dead
-end (Δt < 1e-9 of the run) whose reason does not name its cause, or when it converges wrongly.
+end (Δt < 1e-9 of the run) whose reason does not name its cause, or when it converges wrongly —
+including silently: negative wall dissipation (walls that pull), or a state that stays exactly
+uniform deep into the two-phase range without the model's "no nucleation site" warning.
 
-Design (not the full product): one-factor-at-a-time around base cases — the cell (12 × 12,
-the paper's RingBuckling with κ raised so that h ≈ δ/4, relaxed start, side-wall friction 0.2,
-G = 1 kPa, a 4 mm stroke of a 5 cm tall sample), the die and the shipped gmsh meshes — along
-energies (ring_buckling, quartic, two_parabola, tabulated, a Python ``Custom``), side/die-wall
-μ ∈ {0, 0.2, 0.5}, plate μ_p ∈ {0, 0.05, 0.2}, ram/bottom stick/slip, G (0, small, 0.8 of the
-critical value), η and ram speed over decades, relaxed/Maxwell start, unloading into tension and
-heterogeneity; plus the risky combinations (tension with friction — also at the paper's cell
-size, 20 × 20 cm with a 1.9 mm gap, where plate friction carries most of the load —, near-critical
-G with stick corners, unloading into tension with friction) and the laterally uniform theory
-cases.
+Design (not the full product): one-factor-at-a-time around base cases — the cell (12 × 12, the
+paper's RingBuckling with κ raised so that h ≈ δ/4, relaxed start, side-wall friction 0.2, G = 1
+kPa, an 8 mm stroke of a 5 cm tall sample: through nucleation), the die and the shipped gmsh
+meshes — along energies (ring_buckling, quartic, two_parabola, tabulated, a Python ``Custom``),
+side/die-wall μ ∈ {0, 0.2, 0.5}, plate μ_p ∈ {0, 0.05, 0.2}, ram/bottom stick/slip, G (0, small,
+0.8 of the critical value), η and ram speed over decades, relaxed/Maxwell start, unloading into
+tension and heterogeneity; plus the risky combinations (tension with friction — also at the
+paper's cell size, 20 × 20 cm with a 1.9 mm gap, where plate friction carries most of the load
+—, near-critical G with stick corners, unloading into tension with friction) and the laterally
+uniform theory cases.
 
 Run: ``python benchmarks/bench_stress_plane.py [--reduced] [--only NAME ...]``; the reduced
 matrix (:data:`REDUCED`) is what ``tests/integration/test_stress_plane_reduced.py`` runs in CI.
@@ -106,7 +108,8 @@ def base_scene(kind: str = "cell", n: int = 12) -> dict[str, Any]:
         geom = {"kind": "cell", "height": H, "width": H, "thickness": 0.002, "elements": n,
                 "lateral_elements": n}
     elif kind == "die":
-        geom = {"kind": "die", "height": H, "diameter": H, "elements": n, "lateral_elements": n // 2}
+        geom = {"kind": "die", "height": H, "diameter": H, "elements": n,
+                "lateral_elements": n // 2}
     elif kind == "paper":     # the paper's cell size (20 × 20 cm, 1.9 mm gap), coarse
         geom = {"kind": "cell", "height": 0.2, "width": 0.2, "thickness": 0.0019, "elements": n,
                 "lateral_elements": n}
@@ -122,7 +125,7 @@ def base_scene(kind: str = "cell", n: int = 12) -> dict[str, Any]:
             "material": {"energy": RING, "viscosity": 200.0, "capillarity": 0.4,
                          "shear_modulus": 1e3},
             "walls": {"friction": 0.2},
-            "ram": {"velocity": V, "stroke": 0.004},
+            "ram": {"velocity": V, "stroke": 0.008},
             "initial": {"state": "relaxed"},
             "numerics": {"max_steps": MAX_STEPS}}
 
@@ -141,7 +144,8 @@ def _uniform(kind: str, G: float) -> dict[str, Any]:
             "initial.state": "maxwell", "initial.seed": 0.005, "ram.stroke": 0.006}
 
 
-TENSION_HISTORY = [[0.0, 0.0], [3.0, 0.003], [5.0, -0.0005]]
+#: load to 6 mm (through nucleation), then pull the ram back 0.5 mm beyond its start
+TENSION_HISTORY = [[0.0, 0.0], [6.0, 0.006], [8.0, -0.0005]]
 
 #: The full matrix (name, axis, geometry, dotted overrides of :func:`base_scene`).
 CASES: list[dict[str, Any]] = [
@@ -196,6 +200,9 @@ CASES: list[dict[str, Any]] = [
                                                      "ram.velocity": None, "ram.stroke": None,
                                                      "walls.friction": 0.0,
                                                      "heterogeneity.amplitude": 20.0}),
+    _case("unload to tension early, mu=0", "unloading", **{
+        "ram.history": [[0.0, 0.0], [3.0, 0.003], [5.0, -0.0005]], "ram.velocity": None,
+        "ram.stroke": None, "walls.friction": 0.0, "heterogeneity.amplitude": 20.0}),
     # heterogeneity
     _case("heterogeneity 50 Pa", "heterogeneity", **{"heterogeneity.amplitude": 50.0,
                                                      "heterogeneity.correlation_length": 0.005}),
@@ -273,6 +280,19 @@ def _column_plateau(scene: pf.Scene) -> float:
     return float(r.plateau_pressure())
 
 
+def _uniform_through_spinodal(r: pf.Result) -> bool:
+    """Whether the run stayed exactly uniform (λ spread < 1e-8) deep into the two-phase range
+    (below the mid-point of λ_L and λ_H) without the model's "no nucleation site" warning."""
+    h, mx = r.history, r.maxwell
+    lam_L, lam_H = getattr(mx, "lam_L", None), getattr(mx, "lam_H", None)
+    if lam_L is None or lam_H is None:
+        return False
+    spread = float(np.nanmax(np.asarray(h["lam_max"]) - np.asarray(h["lam_min"])))
+    deep = float(np.nanmin(h["lam_min"])) < 0.5 * (float(lam_L) + float(lam_H))
+    warned = any("nucleation site" in w for w in r.warnings)
+    return spread < 1e-8 and deep and not warned
+
+
 def _diagnosed(reason: str) -> bool:
     return any(word in reason for word in DIAGNOSES)
 
@@ -286,8 +306,9 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
         with common.quiet():
             r = pf.run(scene, progress=False)
     except Exception as exc:  # noqa: BLE001 - an exception is a failure of the contract
-        row.update(verdict=f"FAIL: raised {type(exc).__name__}: {exc}", runtime=time.perf_counter() - t0,
-                   stop_reason="", traceback=traceback.format_exc(limit=4))
+        row.update(verdict=f"FAIL: raised {type(exc).__name__}: {exc}",
+                   runtime=time.perf_counter() - t0, stop_reason="",
+                   traceback=traceback.format_exc(limit=4))
         return row
     wall = time.perf_counter() - t0
     h = r.history
@@ -314,6 +335,13 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
             err = abs(got - theory) / theory
             if not err <= THEORY_TOL:
                 problems.append(f"plateau {got:.1f} Pa vs column {theory:.1f} Pa ({err:.1%})")
+        if _uniform_through_spinodal(r):
+            problems.append("compacted uniformly through the spinodal range (no front) without "
+                            "the no-nucleation warning")
+        w_diss = np.asarray(h["wall_dissipation"], float)
+        if w_diss.size and np.nanmin(w_diss) < -1e-6 * max(work, 1e-300):
+            problems.append(f"wall dissipation negative ({np.nanmin(w_diss):.2g}): friction "
+                            "pulls")
     elif not r.stop_reason:
         problems.append("stopped without a reason")
     elif not _diagnosed(r.stop_reason):

@@ -3,10 +3,10 @@
 Order: the Maxwell construction (``bench_maxwell.py``, if present), the column work–precision,
 scaling and friction benchmarks (``bench_column.py``), the 2D cell (``bench_plane.py``, if
 present), the parameter sweep (``bench_sweep.py``, if present), and the stability stress test
-(``bench_stress.py``, the column; ``bench_stress_plane.py``, the 2D models). Each runs in its own subprocess with the thread variables pinned to 1
-(set here before anything imports numpy); their output is streamed and each script saves JSON
-(+ PNG) under ``benchmarks/results/``. ``--quick`` runs the reduced versions (about 2 minutes
-on an idle 2-core machine).
+(``bench_stress.py``, the column; ``bench_stress_plane.py``, the 2D models). Each runs in its own
+subprocess with the thread variables pinned to 1 (set here before anything imports numpy); their
+output is streamed and each script saves JSON (+ PNG) under ``benchmarks/results/``. ``--quick``
+runs the reduced versions (about 2 minutes on an idle 2-core machine).
 """
 
 from __future__ import annotations

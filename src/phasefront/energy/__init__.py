@@ -78,13 +78,14 @@ def check_energy(energy: Energy, key: str = "material.energy") -> Energy:
     return energy
 
 
-def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
+def from_dict(table: dict[str, Any], key: str = "material.energy", _term: bool = False) -> Energy:
     """Build an energy from ``{"model": name, **parameters}`` (a scene-file table).
 
     ``{"model": "sum", "terms": [...]}`` and ``{"model": "scaled", "factor": f, "energy": {...}}``
     compose. Errors (:class:`~phasefront.errors.SceneError`) name the dotted key (``key`` or one
     of its parameters), suggest the closest allowed name for a typo, and say what is allowed;
-    the result passes :func:`check_energy`.
+    the result passes :func:`check_energy` (the terms of a sum only as part of it: a
+    ``friction`` term, defined for all λ > 0, is a term, not an energy of its own).
     """
     from ..errors import SceneError
     from ..scenes.fields import key_name, unknown_key
@@ -107,8 +108,9 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
                               "key of a sum")
         if not isinstance(terms, list) or not terms:
             raise SceneError(f"{key}.terms", "a sum takes 'terms', a non-empty list of energy tables")
-        return check_energy(_build(Sum, key, tuple(
-            from_dict(t, f"{key}.terms[{i}]") for i, t in enumerate(terms))), key)
+        return _checked(_build(Sum, key, tuple(
+            from_dict(t, f"{key}.terms[{i}]", _term=True) for i, t in enumerate(terms))), key,
+            _term)
     if name == "scaled":
         extra = sorted(set(params) - {"factor", "energy"}, key=str)
         if extra:
@@ -121,8 +123,8 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
         if isinstance(factor, bool) or not isinstance(factor, (int, float)) or not (
                 np.isfinite(float(factor)) and factor > 0):
             raise SceneError(f"{key}.factor", f"must be a finite number > 0, got {factor!r}")
-        return check_energy(Scaled(from_dict(params["energy"], f"{key}.energy"),
-                                   np.asarray(float(factor))), key)
+        return _checked(Scaled(from_dict(params["energy"], f"{key}.energy", _term=_term),
+                               np.asarray(float(factor))), key, _term)
     if name not in MODELS:
         raise SceneError(f"{key}.model", f"unknown model {name!r}{_close(name, allowed)}; "
                          f"allowed: {', '.join(allowed)}")
@@ -138,9 +140,22 @@ def from_dict(table: dict[str, Any], key: str = "material.energy") -> Energy:
         if par.default is inspect.Parameter.empty and pname not in params:
             raise SceneError(f"{key}.{pname}", f"required for model {name!r}")
     clean = {pkey: _numbers(value, f"{key}.{pkey}") for pkey, value in params.items()}
-    return check_energy(_build(cls, key, **{
+    return _checked(_build(cls, key, **{
         k: (np.asarray(v, float) if isinstance(v, list) and name != "tabulated" else v)
-        for k, v in clean.items()}), key)
+        for k, v in clean.items()}), key, _term)
+
+
+def _checked(energy: Energy, key: str, term: bool) -> Energy:
+    """:func:`check_energy`; a term of a sum whose domain is unbounded (``friction``: all
+    λ > 0) is checked with the sum instead."""
+    if term:
+        try:
+            lo, hi = (float(v) for v in energy.domain)
+        except (TypeError, ValueError, ArithmeticError):
+            return energy
+        if not (np.isfinite(lo) and np.isfinite(hi) and 0.0 < lo < hi):
+            return energy
+    return check_energy(energy, key)
 
 
 def _close(name: str, allowed: list[str]) -> str:

@@ -15,13 +15,14 @@ quarter points of every interval)::
     |φ''_tab(λ) − φ''(λ)| ≤ rtol_d2 · max(|φ''(λ)|, P/w)
 
 with ``P`` the pressure scale (``|p_t|`` of the whole energy, else ``max |φ'|`` over the domain)
-and ``w`` the jump ``λ_L − λ_H`` (else the domain width); defaults ``rtol = 1e-8``,
-``rtol_d2 = 1e-7`` (the curvature matters too: the 2D models set their micromorphic penalty
-from ``min φ''``). The spline's errors in slope and curvature are ``O(Δλ³)`` and ``O(Δλ²)``, so
-each bisection divides them by about 8 and 4; an interval whose error stops falling (the
-original's own error, e.g. a finite-difference ``dphi`` at a stiff edge) is left as it is. The Maxwell data of the recorded energy are
-then compared with the original's (:class:`EnergyRecord`), and the sampling is tightened until
-they agree to ``maxwell_rtol`` (default 1e-6 relative) or ``max_samples`` is reached.
+and ``w`` the jump ``λ_L − λ_H`` (else the domain width); defaults ``rtol = 1e-8``, ``rtol_d2 =
+1e-7`` (the curvature matters too: the 2D models set their micromorphic penalty from ``min φ''``).
+The spline's errors in slope and curvature are ``O(Δλ³)`` and ``O(Δλ²)``, so each bisection
+divides them by about 8 and 4; an interval whose error stops falling (the original's own error,
+e.g. a finite-difference ``dphi`` at a stiff edge) is left as it is. The Maxwell data of the
+recorded energy are then compared with the original's (:class:`EnergyRecord`), and the sampling is
+tightened until they agree to ``maxwell_rtol`` (default 1e-6 relative) or ``max_samples`` is
+reached.
 """
 
 from __future__ import annotations
