@@ -6,9 +6,11 @@ naming ``material.energy``. Checks:
 
 - ``phasefront run`` of the written ``scene.toml`` reproduces the Python run's history to 1e-6
   (largest difference of each column relative to that column's largest magnitude; the source of
-  the difference is the spline's slope error, ≤ 1e-8 of the pressure scale where resolved, so
-  the figure measured is ~1e-9), for a column and a small 2D cell;
-- the recorded energy's Maxwell data equal the original's to 1e-6 relative (measured ~1e-9);
+  the difference is the spline's slope and curvature error, ≤ 1e-8 and ≤ 1e-7 of their scales
+  where resolved; measured 2e-10 for the column, 1e-7 for the cell, whose micromorphic penalty
+  depends on min φ''), for a column and a small 2D cell;
+- the recorded energy's Maxwell data equal the original's to 1e-6 relative (the quartic's closed
+  form; measured ~1e-12);
 - ``--resume`` (Python and CLI) accepts the same run and refuses a different Custom energy.
 """
 
