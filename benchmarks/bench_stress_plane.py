@@ -6,7 +6,8 @@ is 1e-3 / 1e-2 at h ≈ δ/4.5 and 4e-2 at h ≈ δ; these meshes sit at h ≈ �
 applies, the right answer (a laterally uniform slip cell or die = the 1D column with the *same*
 φ: plateau within 1 %, as the verification test) — or **stop with a clear reason**: the step
 budget (``max_steps``) or a failure that names its cause (a term: wall friction, plates,
-resistance, nucleation, element inversion, the energy's domain; see :data:`DIAGNOSES`).
+resistance, nucleation, element inversion, the energy's domain; see :data:`DIAGNOSES`), or a
+:class:`~phasefront.errors.SceneError` naming the key (``refused: …``).
 A case **FAILS** on NaN/inf in the history, an exception, a stop without a reason, or a dead
 end (Δt < 1e-9 of the run) whose reason does not name its cause, or when it converges wrongly —
 including silently: negative wall dissipation (walls that pull), or a state that stays exactly
@@ -58,7 +59,7 @@ DEAD_END = 1e-9
 MAX_STEPS = 300
 #: words a failure's stop reason must contain one of to count as diagnosed (issue 14 item 4:
 #: the failing term and where); "max_steps" and "interrupted" are clear by themselves
-DIAGNOSES = ("max_steps", "interrupted", "wall friction", "side wall", "die wall", "plate",
+DIAGNOSES = ("max_steps", "interrupted", "refused: ", "wall friction", "side wall", "die wall", "plate",
              "resistance", "nucleation", "invert", "inversion", "energy's domain",
              "material.energy", "shear_modulus")
 
@@ -305,6 +306,10 @@ def run_case(case: dict[str, Any]) -> dict[str, Any]:
     try:
         with common.quiet():
             r = pf.run(scene, progress=False)
+    except pf.SceneError as exc:  # refused with a message naming the key: a clear reason
+        row.update(verdict="stopped", stop_reason=f"refused: {exc}", finite=True,
+                   runtime=time.perf_counter() - t0)
+        return row
     except Exception as exc:  # noqa: BLE001 - an exception is a failure of the contract
         row.update(verdict=f"FAIL: raised {type(exc).__name__}: {exc}",
                    runtime=time.perf_counter() - t0, stop_reason="",

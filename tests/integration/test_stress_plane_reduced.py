@@ -66,6 +66,8 @@ def test_stress_plane_case(case: dict) -> None:
         assert bench._diagnosed(row["stop_reason"]), row
     else:
         assert row["mass_error"] <= bench.MASS_TOL and row["energy_rel"] <= bench.ENERGY_TOL
+    if case["axis"] in ("reference", "theory"):  # base and theory cases must run through
+        assert row["verdict"] == "converged", row
     if case["theory"] == "column":  # the theory cases must be checked against the column
         assert row["theory_err"] is not None and row["theory_err"] <= bench.THEORY_TOL, row
 
