@@ -119,3 +119,16 @@ def test_an_energy_that_cannot_be_sampled_names_the_key() -> None:
     c = Custom(lambda lam: np.where(lam > 1.0995, np.nan, lam ** 2), domain=(0.5, 1.1))
     with pytest.raises(SceneError, match=r"^material\.energy: cannot be written to a file"):
         record_scene(pf.Scene.from_dict({"material": {"energy": c}}))
+
+
+def test_a_multiline_repr_stays_a_comment() -> None:
+    """The comment naming the sampled energy is valid TOML whatever the energy's repr."""
+
+    class Odd(Custom):
+        def __repr__(self) -> str:
+            return "Odd(\nline two\n)"
+
+    c = Odd(lambda lam: 1e5 * (lam - 0.8) ** 2 * (lam - 0.95) ** 2 - 1e3 * lam, domain=(0.6, 1.1))
+    rec = record_scene(pf.Scene.from_dict({"material": {"energy": c}}))
+    assert "Odd( line two )" in rec.annotated
+    assert tomllib.loads(rec.annotated) == tomllib.loads(rec.text)

@@ -201,7 +201,8 @@ def _walk(energy: Energy, rtol: float, scale: tuple[float, float], sampled: list
     tab, err = sample_tabulated(stored if stored is not None else energy, rtol, scale)
     errors.append(err)
     lo, hi = tab.domain
-    sampled.append(f"{energy!r} -> {tab.lam.size} samples on [{lo:g}, {hi:g}]")
+    name = " ".join(repr(energy).split())[:120]  # one line: it goes into a TOML comment
+    sampled.append(f"{name} -> {tab.lam.size} samples on [{lo:g}, {hi:g}]")
     if stored is not energy and np.ndim(p_f) == 0 and p_f > 0:
         friction = FrictionWork(p_f=p_f)
         return ({"model": "sum", "terms": [tab.to_dict(), friction.to_dict()]},
