@@ -63,10 +63,10 @@ def kernel_costs(n: int, orderings: list[str]) -> None:
     data = data.copy()
     data[emask] = 0.0
     data[m._diag[fixed]] = 1.0
-    K = sp.csr_matrix((data, m._indices, m._indptr), shape=(m.ndof, m.ndof))
+    K = sp.csr_matrix((data, m.dofs.indices, m.dofs.indptr), shape=(m.ndof, m.ndof))
     rhs = -r
     rhs[fixed] = 0
-    out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.nnz:9d}", *timing]
+    out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.dofs.nnz:9d}", *timing]
     for o in orderings:
         # the models' tangent is unsymmetric with friction: the general factorisation
         solver = Pardiso() if o == "pardiso" else SparseLU(o)

@@ -58,7 +58,7 @@ def test_die_mesh_axisymmetric_frames() -> None:
         "material": {"energy": {"model": "ring_tangent"}, "shear_modulus": 1e3},
         "walls": {"friction": 0.3}})
     m = PlaneModel(sc)
-    assert m.axisymmetric and m.area == pytest.approx(0.025**2 / 2)
+    assert m.axisymmetric and m.dofs.area == pytest.approx(0.025**2 / 2)
     res = march(m, lambda t: Control("displacement", 1e-3 * t, 1e-3), 1.0, 0.25, 0.25, rtol=1e9)
     assert res.failures == 0 and res.state is not None
     row = m.diagnostics(res.state)

@@ -54,7 +54,7 @@ def test_tangent_matches_finite_differences(kind: str, walls: dict, rng: np.rand
     th = 1 + rng.standard_normal(m.n) * 1e-2
     un, Jn, dt, eps = 0.9 * u, st["J"] * 0.99, 0.1, 1e-1
     r, data, _ = m._assemble(u, th, Jn, un, dt, True, eps, None)
-    K = sp.csr_matrix((data, m._indices, m._indptr), shape=(m.ndof, m.ndof)).toarray()
+    K = sp.csr_matrix((data, m.dofs.indices, m.dofs.indptr), shape=(m.ndof, m.ndof)).toarray()
     x = np.concatenate([u[:, 0], u[:, 1], th])
 
     def R(x: np.ndarray) -> np.ndarray:

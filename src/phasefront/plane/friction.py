@@ -16,12 +16,15 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["sgn", "dsgn", "vector_sgn"]
+__all__ = ["sgn", "dsgn", "vector_sgn", "plate_friction", "wall_friction"]
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 
 def sgn(v: FloatArray, eps: float) -> FloatArray:
@@ -40,3 +43,67 @@ def vector_sgn(v: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
     g = v / q[..., None]
     dg = (np.eye(2) - g[..., :, None] * g[..., None, :]) / q[..., None, None]
     return g, dg
+
+
+def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n: FloatArray,
+                   u_old: FloatArray | None, dt: float, eps: float, cp: float, F: FloatArray,
+                   P: FloatArray, A: FloatArray, cof: FloatArray, penalty: float, tangent: bool,
+                   r_u: FloatArray, Kuu: FloatArray | None, Kut: FloatArray | None) -> float:
+    """Add the plate friction ``b = −c_p τ sgn_ε(u̇)`` (numpy reference path) to the element
+    residuals ``r_u (ne, 2nn)`` and, with ``tangent``, its linearisation to ``Kuu``, ``Kut``,
+    in place; returns its power ``Σ_q w c_p τ g·u̇_true`` (W per unit thickness).
+
+    ``geo`` is the :class:`.kinematics.ElementGeometry`, ``Bt`` its ``B`` as
+    ``(ne, nq, 2nn, nF)``; ``u_n`` are the friction anchors (slip ``u − u_n``), ``u_old`` the previous step (the true
+    velocity of the power; ``None``: the anchors); ``P``, ``A``, ``cof`` the stress, tangent and
+    ``∂J/∂F`` at the quadrature points; ``penalty`` ``H_θ`` (``∂P/∂θ = −H_θ cof``).
+    """
+    nn = cells.shape[1]
+    w = geo.w
+    vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[cells]) / dt
+    g, dg = vector_sgn(vq, eps)
+    tau = -(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3])
+    coef = w * cp * tau
+    r_u[:, :nn] += (coef * g[..., 0]) @ geo.N
+    r_u[:, nn:] += (coef * g[..., 1]) @ geo.N
+    v_true = vq if u_old is None else np.einsum("qa,eac->eqc", geo.N, (u - u_old)[cells]) / dt
+    power = (coef[..., None] * g * v_true).sum()
+    if tangent:
+        assert Kuu is not None and Kut is not None
+        H = penalty
+        dtau = -(A[..., 2, :] * F[..., 2, None] + A[..., 3, :] * F[..., 3, None])
+        dtau[..., 2] -= P[..., 2]
+        dtau[..., 3] -= P[..., 3]
+        dtau_du = np.einsum("eqbl,eql->eqb", Bt, dtau)  # (ne, nq, 2nn)
+        dtau_dth = H * (cof[..., 2] * F[..., 2] + cof[..., 3] * F[..., 3])
+        NT = geo.N.T[None]  # (1, nn, nq)
+        for ci in range(2):
+            sl = slice(ci * nn, (ci + 1) * nn)
+            wg = (w * cp * g[..., ci])[:, None, :]
+            Kuu[:, sl, :] += (NT * wg) @ dtau_du
+            Kut[:, sl, :] += (NT * (wg * dtau_dth[:, None, :])) @ geo.N
+            for di in range(2):
+                Kuu[:, sl, di * nn:(di + 1) * nn] += (
+                    NT * (coef * dg[..., ci, di] / dt)[:, None, :]) @ geo.N
+    return power
+
+
+def wall_friction(r: FloatArray, data: FloatArray, dofs: Any, mu: float, u: FloatArray,
+                  u_n: FloatArray, u_old: FloatArray | None, dt: float, eps: float,
+                  tangent: bool) -> float:
+    """Add the side/die-wall Coulomb forces ``−μ_w N_i sgn_ε(u̇_y,i)`` to the global residual
+    ``r`` and, with ``tangent``, their linearisation to the CSR ``data``, in place (``dofs`` a
+    :class:`phasefront.plane.dofs.DofMap`); returns their power (W per unit thickness)."""
+    n = dofs.n
+    wn, nx = dofs.wall_nodes, dofs.wall_nx
+    N = -nx * r[wn]
+    vy = (u[wn, 1] - u_n[wn, 1]) / dt
+    gy = sgn(vy, eps)
+    r[n + wn] += mu * N * gy
+    vy_true = vy if u_old is None else (u[wn, 1] - u_old[wn, 1]) / dt
+    power = float((mu * N * gy * vy_true).sum())
+    if tangent:
+        coeff = mu * gy * (-nx)
+        data[dofs.wall_seg_y] += coeff[dofs.wall_seg_owner] * data[dofs.wall_seg_x]
+        data[dofs.diag[n + wn]] += mu * N * dsgn(vy, eps) / dt
+    return power

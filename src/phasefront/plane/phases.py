@@ -17,7 +17,8 @@ from numpy.typing import NDArray
 
 from ..energy import Custom, Energy
 
-__all__ = ["MaxwellData", "uniaxial_energy", "maxwell_data", "critical_shear_modulus"]
+__all__ = ["MaxwellData", "uniaxial_energy", "maxwell_data", "critical_shear_modulus",
+           "nonconvexity"]
 
 FloatArray = NDArray[np.float64]
 
@@ -97,3 +98,26 @@ def maxwell_data(energy: Energy) -> MaxwellData:
     except NoTransformation:
         return MaxwellData(None, None, None)
     return MaxwellData(float(r.lam_L), float(r.lam_H), float(r.p_t))
+
+
+def nonconvexity(stored: Energy, window: MaxwellData | None = None) -> float:
+    """``max(−min φ'', 0)`` of ``stored`` (Pa) over the transformation range ± a quarter of its
+    jump (``window`` with a transformation) or over ``[0.5, 1]``; when that is 0 (convex there),
+    ``φ''(1) > 0`` instead — the scale of the micromorphic penalty ``H_θ``."""
+    lo, hi = stored.domain
+    m = window
+    if m is not None and m.lam_L is not None and m.lam_H is not None:
+        jump = m.lam_L - m.lam_H
+        a, b = max(lo, m.lam_H - 0.25 * jump), min(hi, m.lam_L + 0.25 * jump)
+    else:
+        a, b = max(lo, 0.5), min(hi, 1.0)
+    lam = np.linspace(a, b, 2001)
+    with np.errstate(all="ignore"):
+        d2 = np.asarray(stored.d2phi(lam), dtype=float)
+    d2 = d2[np.isfinite(d2)]
+    neg = max(-float(d2.min()), 0.0) if d2.size else 0.0
+    if neg > 0 or m is None:
+        return neg
+    with np.errstate(all="ignore"):
+        k1 = float(np.asarray(stored.d2phi(np.array(min(max(1.0, lo), hi)))))
+    return max(k1, 1e-12)

@@ -1,0 +1,177 @@
+"""Degrees of freedom of the 2D models: numbering, the CSR pattern, constraints and the ram face.
+
+Unknowns per node ``i`` of ``n``: ``u_x`` (dof ``i``), ``u_y`` (``n + i``) and the micromorphic
+stretch ``θ`` (``2n + i``). The element dof vector is ``(u_x¹..u_xⁿⁿ, u_y¹..u_yⁿⁿ, θ¹..θⁿⁿ)``
+(:attr:`DofMap.edofs`); element matrices are scattered into one CSR pattern through a fixed
+index map (:attr:`DofMap.scatter`), so assembling a tangent is one ``bincount``.
+
+Constraints (Dirichlet, imposed by zeroing rows and columns and a unit diagonal): bottom
+``u_y = 0`` (``stick``: also ``u_x = 0``), side/die walls ``u·n = 0`` (normals must be ±x),
+the axis ``u_r = 0``, a ``stick`` ram ``u_x = 0``; under displacement control also the ram's
+``u_y``. The ram face weights ``∫ N dS`` (×r axisymmetric) turn nodal forces into the ram
+pressure per reference area.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from .kinematics import ElementGeometry
+from .mesh import PlaneMesh, read_gmsh, structured_mesh
+
+__all__ = ["DofMap", "build_mesh"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+def build_mesh(g: Any) -> PlaneMesh:
+    """The mesh a scene's ``geometry`` section describes (structured cell/die or a gmsh file)."""
+    ny = int(g.elements)
+    if g.kind == "cell":
+        width = float(g.width)
+    elif g.kind == "die":
+        width = 0.5 * float(g.diameter)
+    else:
+        return read_gmsh(g.mesh, axisymmetric=g.diameter is not None)
+    nx = int(g.lateral_elements) if g.lateral_elements else max(1, round(ny * width / g.height))
+    return structured_mesh(width, float(g.height), nx, ny, axisymmetric=g.kind == "die")
+
+
+class DofMap:
+    """Dof numbering, CSR pattern, constraints, ram face and wall nodes of a mesh.
+
+    Parameters
+    ----------
+    mesh, geo
+        The mesh and its quadrature data.
+    ram, bottom
+        ``"slip"`` or ``"stick"`` (``walls.ram``, ``walls.bottom``).
+    """
+
+    def __init__(self, mesh: PlaneMesh, geo: ElementGeometry, ram: str, bottom: str) -> None:
+        self.mesh = mesh
+        self.ram_mode, self.bottom_mode = ram, bottom
+        n = mesh.n_nodes
+        self.n = n
+        self.ndof = 3 * n
+        c = mesh.cells
+        self.edofs: IntArray = np.hstack([c, c + n, c + 2 * n])
+        ne, nd = self.edofs.shape
+        rows = np.repeat(self.edofs, nd, axis=1).ravel()
+        cols = np.tile(self.edofs, (1, nd)).ravel()
+        keys = rows.astype(np.int64) * self.ndof + cols
+        ukeys, inv = np.unique(keys, return_inverse=True)
+        #: Element-matrix entry → CSR data index.
+        self.scatter: IntArray = inv.astype(np.int64)
+        self.nnz = len(ukeys)
+        r_u, c_u = ukeys // self.ndof, ukeys % self.ndof
+        self.entry_row, self.entry_col = r_u, c_u
+        self.indptr = np.searchsorted(r_u, np.arange(self.ndof + 1)).astype(np.int32)
+        self.indices = c_u.astype(np.int32)
+        diag = np.flatnonzero(r_u == c_u)
+        #: CSR data index of each diagonal entry.
+        self.diag = np.empty(self.ndof, np.int64)
+        self.diag[r_u[diag]] = diag
+        #: Lumped nodal weights ``∫ N_i dV`` (m², m³/rad axisymmetric).
+        self.node_weight = np.bincount(c.ravel(), weights=np.einsum("eq,qa->ea", geo.w,
+                                                                    geo.N).ravel(), minlength=n)
+        self._ram_face(geo.axisymmetric)
+        self._walls(ram, bottom)
+        self._fixed_cache: dict[str, tuple[IntArray, NDArray[np.bool_], NDArray[np.bool_]]] = {}
+
+    def _ram_face(self, axisymmetric: bool) -> None:
+        """Ram nodes sorted by x, their weights ``∫ N dS`` (×r) and the face area."""
+        m = self.mesh
+        xr = m.points[m.ram, 0]
+        order = np.argsort(xr)
+        ram_sorted = m.ram[order]
+        xs = xr[order]
+        wts = np.zeros(len(xs))
+        L = np.diff(xs)
+        if axisymmetric:
+            wts[:-1] += L * (2 * xs[:-1] + xs[1:]) / 6
+            wts[1:] += L * (xs[:-1] + 2 * xs[1:]) / 6
+        else:
+            wts[:-1] += L / 2
+            wts[1:] += L / 2
+        self.ram_nodes, self.ram_weights = ram_sorted, wts
+        #: Reference ram face area (m per unit thickness, m²/rad axisymmetric).
+        self.area = float(wts.sum())
+
+    def _walls(self, ram: str, bottom: str) -> None:
+        """Fixed dofs of the boundary conditions and the CSR segments of the wall rows."""
+        m, n = self.mesh, self.n
+        wn = m.wall_normals
+        if np.any(np.abs(np.abs(wn[:, 0]) - 1) > 1e-6):
+            raise ValueError("the 2D models need vertical walls (wall normals ±x)")
+        fixed = [m.walls, m.axis, n + m.bottom]  # normal constraints
+        if bottom == "stick":
+            fixed.append(m.bottom)
+        if ram == "stick":
+            fixed.append(m.ram)
+        self.base_fixed = np.unique(np.concatenate(fixed)).astype(np.int64)
+        self.wall_nodes = m.walls
+        self.wall_nx = wn[:, 0]
+        # CSR segments of wall x rows and y rows (identical column sets)
+        ip = self.indptr.astype(np.int64)
+        xr_rows, yr_rows = self.wall_nodes, self.wall_nodes + n
+        lens = ip[xr_rows + 1] - ip[xr_rows]
+        self.wall_seg_x = np.concatenate([np.arange(ip[r], ip[r + 1]) for r in xr_rows]) if len(
+            xr_rows) else np.zeros(0, np.int64)
+        self.wall_seg_y = np.concatenate([np.arange(ip[r], ip[r + 1]) for r in yr_rows]) if len(
+            yr_rows) else np.zeros(0, np.int64)
+        self.wall_seg_owner = np.repeat(np.arange(len(xr_rows)), lens)
+
+    def constraints(self, kind: str) -> tuple[IntArray, NDArray[np.bool_], NDArray[np.bool_]]:
+        """Fixed dofs, the free-dof mask and the CSR-entry mask of fixed rows/columns under
+        ``kind`` (``"displacement"``: the ram's ``u_y`` is fixed too)."""
+        if kind not in self._fixed_cache:
+            fixed = self.base_fixed
+            if kind == "displacement":
+                fixed = np.unique(np.concatenate([fixed, self.n + self.ram_nodes]))
+            is_fixed = np.zeros(self.ndof, bool)
+            is_fixed[fixed] = True
+            entry = is_fixed[self.entry_row] | is_fixed[self.entry_col]
+            self._fixed_cache[kind] = (fixed, ~is_fixed, entry)
+        return self._fixed_cache[kind]
+
+    def impose(self, u: FloatArray) -> None:
+        """Set the constrained displacement components of ``u`` (n, 2) to zero, in place (the
+        ram's ``u_y`` is the caller's)."""
+        m = self.mesh
+        u[m.bottom, 1] = 0.0
+        u[m.walls, 0] = 0.0
+        u[m.axis, 0] = 0.0
+        if self.bottom_mode == "stick":
+            u[m.bottom, 0] = 0.0
+        if self.ram_mode == "stick":
+            u[self.ram_nodes, 0] = 0.0
+
+    def matrix(self, data: FloatArray) -> sp.csr_matrix:
+        """The CSR matrix of ``data`` on this pattern."""
+        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.ndof, self.ndof))
+
+    def element_u(self, u: FloatArray) -> FloatArray:
+        """Element displacement vectors ``(u_x¹.., u_y¹..)`` of nodal ``u (n, 2)``."""
+        c = self.mesh.cells
+        return np.hstack([u[c, 0], u[c, 1]])
+
+    def ram_displacement(self, u: FloatArray) -> float:
+        """Face-averaged ram displacement ``d = −∫ u_y dS / A`` (m)."""
+        return float(-u[self.ram_nodes, 1] @ self.ram_weights / self.area)
+
+    def pressures(self, r: FloatArray, p_ram: float | None) -> tuple[float, float]:
+        """Ram and bottom pressures (Pa) from the residual's reactions (the prescribed ``p_ram``
+        under pressure control)."""
+        n = self.n
+        bottom = self.mesh.bottom
+        p_bot = float(r[n + bottom].sum()) / self.area if len(bottom) else 0.0
+        if p_ram is not None:
+            return p_ram, p_bot
+        p_top = -float(r[n + self.ram_nodes].sum()) / self.area
+        return p_top, p_bot

@@ -1,0 +1,264 @@
+"""The nonlinear solve of one 2D step: modified Newton with factor reuse and a line search.
+
+Each iteration solves ``K Δx = −r`` with the loaded factors (PARDISO or SuperLU,
+:mod:`.linear_solver`). Factors are reused across iterations *and* steps while they contract
+the scaled residual norm by :attr:`NewtonSolver.contraction` with the full step; otherwise the
+tangent at the current iterate is assembled and factorised and the iteration repeated with a
+backtracking line search (``‖r(x + αΔx)‖ < (1 − 10⁻⁴α)‖r‖``, α halved up to 12 times). After
+one failed reuse the rest of the step is full Newton; the next step tries reuse again.
+
+The residual norm is the larger of ``max|r_u|/f_s`` and ``max|r_θ|/θ_s`` over the free dofs,
+with the force scale ``f_s = p_s w̄/h_y`` and ``θ_s = p_s w̄`` (``p_s`` the pressure scale,
+``w̄`` the mean nodal weight, ``h_y`` the vertical element size).
+
+Reproducibility: the iterates depend on which factors are loaded, so every accepted state
+records the inputs of its factors (``factor_*`` entries) and :meth:`NewtonSolver.sync_factors`
+rebuilds them when a step starts from a state whose factors are not loaded (a resumed run, or
+a retry after a failed attempt refactorised): runs and resumed runs are bit-identical.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..stepping.model import State
+from .assembly import Assembler, AssemblyResult
+from .dofs import DofMap
+from .linear_solver import LinearSolver
+
+__all__ = ["StepProfile", "NewtonSolver", "NewtonResult"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass
+class StepProfile:
+    """Wall-clock seconds spent in assembly and linear solves, and counts."""
+
+    assembly: float = 0.0
+    solve: float = 0.0
+    assemblies: int = 0
+    solves: int = 0
+    factorisations: int = 0
+    factor_time: float = 0.0
+    reuses_rejected: int = 0
+    newton_failures: list[tuple[float, str]] = field(default_factory=list)
+
+
+@dataclass
+class NewtonResult:
+    """The outcome of :meth:`NewtonSolver.solve`: the last iterate, its residual and extras
+    (converged or not), the iteration count, ``reason`` (``""``, ``"domain"``, ``"newton"``,
+    ``"line_search"``, ``"nan"``) and the scaled residual norm."""
+
+    u: FloatArray
+    theta: FloatArray
+    r: FloatArray | None
+    aux: dict[str, Any]
+    iterations: int
+    converged: bool
+    reason: str
+    norm: float
+
+
+class NewtonSolver:
+    """Modified Newton on the residual of an :class:`.assembly.Assembler` (module docstring).
+
+    Parameters
+    ----------
+    dofs, assembler, solver, profile
+        Dofs and constraints, the residual/tangent, the linear solver, the step profile.
+    force_scale, theta_scale
+        Residual scales of the ``u`` and ``θ`` rows (N per unit thickness; module docstring).
+    """
+
+    #: Modified Newton: reused factors must cut the residual norm at least by this factor.
+    contraction: float = 0.3
+
+    def __init__(self, dofs: DofMap, assembler: Assembler, solver: LinearSolver,
+                 profile: StepProfile, force_scale: float, theta_scale: float) -> None:
+        self.dofs, self.assembler, self.solver, self.profile = dofs, assembler, solver, profile
+        self.force_scale, self.theta_scale = force_scale, theta_scale
+        self.factored: str | None = None  # constraint kind of the current factors
+        self.stale = False  # the current factors failed to contract: refactorise
+        # Which factorisation is loaded (ids are unique in this process) and its inputs.
+        self.factor_id = -1
+        self._next_factor_id = 0
+        self.factor_record: dict[str, Any] | None = None
+
+    # -- factors -----------------------------------------------------------------------------
+    def sync_factors(self, state: State) -> None:
+        """Make the loaded factorisation a function of ``state`` alone.
+
+        A state without a record (the initial one) starts from none; a state with one gets
+        exactly the factors it recorded — rebuilt from the recorded inputs when the loaded ones
+        differ. This costs one refactorisation per such retry and makes runs and resumed runs
+        identical.
+        """
+        rec_id = state.get("factor_id")
+        if rec_id is None:
+            self.factored, self.stale, self.factor_id = None, False, -1
+            return
+        rec_id = int(rec_id)
+        self.stale = bool(state["factor_stale"])
+        if self.factored is not None and self.factor_id == rec_id:
+            return
+        kind = str(state["factor_kind"])
+        fixed, _, entry_mask = self.dofs.constraints(kind)
+        tan = self.assembler(state["factor_u"], state["factor_theta"], state["factor_J_star"],
+                             state["factor_u_n"], float(state["factor_dt"]), True,
+                             float(state["factor_eps_v"]),
+                             float(state["factor_p_ram"]) if state["factor_has_p_ram"] else None,
+                             state.get("factor_J_s"), float(state["factor_dt_eff"]),
+                             lower=state.get("factor_lower", 0.0))
+        assert tan is not None
+        self.factorize(tan[1], fixed, entry_mask, kind)
+        self.factor_id = rec_id
+        self._next_factor_id = max(self._next_factor_id, rec_id + 1)
+        # ... and the record itself, so a step that only reuses these factors records them too
+        self.factor_record = {k[len("factor_"):]: v for k, v in state.items()
+                              if k.startswith("factor_") and k not in ("factor_id", "factor_stale")}
+
+    def factor_keys(self) -> dict[str, Any]:
+        """State entries recording the loaded factorisation (for :meth:`sync_factors`)."""
+        rec = self.factor_record
+        if rec is None or self.factored is None:
+            return {}
+        out = {f"factor_{k}": v for k, v in rec.items() if v is not None}
+        out["factor_id"] = float(self.factor_id)
+        out["factor_stale"] = float(self.stale)
+        return out
+
+    def factorize(self, data: FloatArray, fixed: IntArray, entry_mask: NDArray[np.bool_],
+                  kind: str) -> None:
+        """Factorise the tangent ``data`` with the rows/columns of ``fixed`` replaced by the
+        identity."""
+        data = data.copy()
+        data[entry_mask] = 0.0
+        data[self.dofs.diag[fixed]] = 1.0
+        K = self.dofs.matrix(data)
+        t0 = time.perf_counter()
+        self.solver.factorize(K)
+        self.profile.factor_time += time.perf_counter() - t0
+        self.profile.factorisations += 1
+        self.factored = kind
+        self.factor_id = self._next_factor_id
+        self._next_factor_id += 1
+
+    def _solve_linear(self, r: FloatArray, fixed: IntArray) -> FloatArray:
+        rhs = -r
+        rhs[fixed] = 0.0
+        t0 = time.perf_counter()
+        dx = self.solver.solve(rhs)
+        self.profile.solve += time.perf_counter() - t0
+        self.profile.solves += 1
+        return dx
+
+    def norm(self, r: FloatArray, free: NDArray[np.bool_]) -> float:
+        """Scaled max norm of the free residual entries (module docstring)."""
+        n = self.dofs.n
+        ru = np.abs(r[: 2 * n][free[: 2 * n]])
+        rt = np.abs(r[2 * n:][free[2 * n:]])
+        a = float(ru.max()) / self.force_scale if ru.size else 0.0
+        b = float(rt.max()) / self.theta_scale if rt.size else 0.0
+        return max(a, b)
+
+    # -- the iteration -----------------------------------------------------------------------
+    def solve(self, u: FloatArray, theta: FloatArray,
+              assemble: Callable[[FloatArray, FloatArray, bool], AssemblyResult | None],
+              kind: str, record: dict[str, Any], t: float, max_it: int, tol: float
+              ) -> NewtonResult:
+        """Iterate from ``(u, θ)`` until the scaled norm is ``≤ tol`` (module docstring).
+
+        ``assemble(u, θ, tangent)`` is the step's residual; ``record`` its inputs (stored with
+        each new factorisation, see :meth:`sync_factors`); ``t`` the step's end time (for the
+        failure log).
+        """
+        fixed, free, entry_mask = self.dofs.constraints(kind)
+        n = self.dofs.n
+        res = assemble(u, theta, False)
+        if res is None:
+            return NewtonResult(u, theta, None, {}, 0, False, "domain", float("nan"))
+        r, _, aux = res
+        norm = self.norm(r, free)
+        it = 0
+        converged = norm <= tol
+        fresh = False
+        reuse = True
+        pending: Any = None  # the tangent at u, θ if the accepted trial already assembled it
+        prev_norm = np.inf
+
+        def fail(reason: str, log: str | None = None) -> NewtonResult:
+            if log is not None:
+                self.profile.newton_failures.append((t, log))
+            return NewtonResult(u, theta, r, aux, it, False, reason, norm)
+
+        while not converged and it < max_it:
+            it += 1
+            if self.factored != kind or self.stale:
+                tan = pending if pending is not None else assemble(u, theta, True)
+                pending = None
+                if tan is None:
+                    return fail("domain")
+                try:
+                    self.factorize(tan[1], fixed, entry_mask, kind)
+                    self.factor_record = {"u": u.copy(), "theta": theta.copy(), **record}
+                except Exception:  # singular or solver failure: cut the step
+                    self.factored = None
+                    return fail("newton", "singular")
+                fresh, self.stale = True, False
+            dx = self._solve_linear(r, fixed)
+            if not np.all(np.isfinite(dx)):
+                self.factored = None
+                return fail("nan")
+            du = np.column_stack([dx[:n], dx[n: 2 * n]])
+            dth = dx[2 * n:]
+            trial: Any = None
+            if not fresh:  # reused factors: accept only a clear contraction
+                trial = assemble(u + du, theta + dth, False)
+                nt = self.norm(trial[0], free) if trial is not None else np.inf
+                if nt <= self.contraction * norm or nt <= tol:
+                    u, theta = u + du, theta + dth
+                else:
+                    self.stale = True
+                    self.profile.reuses_rejected += 1
+                    reuse = False  # not again in this step: the chord is not contracting here
+                    continue
+            else:
+                # Without reuse the next iteration factorises the tangent at the accepted point:
+                # assemble it with the full step's residual (one assembly instead of two),
+                # unless the iteration is expected to converge (the last contraction again).
+                ratio = min(1.0, norm / prev_norm) if np.isfinite(prev_norm) else 1.0
+                want = not reuse and norm * ratio > tol
+                alpha, accepted = 1.0, False
+                for _ls in range(12):
+                    ut, tht = u + alpha * du, theta + alpha * dth
+                    trial = assemble(ut, tht, want and alpha == 1.0)
+                    if trial is not None:
+                        nt = self.norm(trial[0], free)
+                        if nt < (1 - 1e-4 * alpha) * norm or nt <= tol:
+                            accepted = True
+                            break
+                    alpha *= 0.5
+                if not accepted:
+                    self.stale = True
+                    return fail("line_search", "line_search")
+                u, theta = ut, tht
+                fresh = False  # the next iteration reuses these factors, unless reuse failed
+                self.stale = not reuse
+            pending = trial if len(trial[1]) else None
+            r, _, aux = trial
+            prev_norm, norm = norm, nt
+            converged = norm <= tol
+        if not converged:
+            self.stale = True
+            return fail("newton", "newton")
+        self.stale = False  # the last factors are the newest tangent: the next step may reuse
+        return NewtonResult(u, theta, r, aux, it, True, "", norm)
