@@ -112,19 +112,24 @@ def test_heterogeneity_changes_the_response() -> None:
     assert res.failures == 0
 
 
-def test_warnings_for_convexifying_shear_and_under_resolution() -> None:
-    """G = 20 kPa convexifies the default RingBuckling in uniaxial strain (critical G ≈ 10.9
-    kPa plane); 4 elements over 2 cm do not resolve δ ≈ 5.6 mm."""
+def test_warnings_for_an_ill_posed_shear_modulus_and_under_resolution() -> None:
+    """The default RingBuckling keeps its volumetric part φ − G/2 (1 − J)²/J convex outside
+    (λ_H, λ_L) up to G_c = min φ'' J³ ≈ 3.4 kPa (plane; set at J = 1 + [λ]/2 ≈ 1.084):
+    G = 5 kPa warns naming material.shear_modulus, the Maxwell data stay pf.maxwell(φ);
+    4 elements over 2 cm do not resolve δ ≈ 5.75 mm (the column's δ of the same φ)."""
+    import phasefront as pf
     from phasefront.plane.phases import critical_shear_modulus
 
-    with pytest.warns(UserWarning, match="shear_modulus = 2e\\+04 Pa makes the uniaxial energy"):
-        m = PlaneModel(_scene("cell").replace({"material.shear_modulus": 2e4}))
-    assert m.maxwell.lam_L is None and np.isnan(m.mx.p_t)
-    gc = critical_shear_modulus(m.stored, axisymmetric=False)
-    assert 1.0e4 < gc < 1.2e4
+    with pytest.warns(UserWarning, match="material.shear_modulus = 5000 Pa makes the volumetric"):
+        m = PlaneModel(_scene("cell").replace({"material.shear_modulus": 5e3}))
+    ref = pf.maxwell(m.energy)
+    assert (m.maxwell.lam_L, m.maxwell.lam_H, m.maxwell.p_t) == (ref.lam_L, ref.lam_H, ref.p_t)
+    gc, lam_c = critical_shear_modulus(m.stored, axisymmetric=False)
+    assert 3.3e3 < gc < 3.5e3 and lam_c == pytest.approx(1 + 0.5 * (ref.lam_L - ref.lam_H))
+    assert gc == pytest.approx(float(m.stored.d2phi(lam_c)) * lam_c**3, rel=1e-12)
     with pytest.warns(UserWarning, match="under-resolved"):
         m = PlaneModel(_scene("cell"))
-    assert m.delta == pytest.approx(5.64e-3, rel=0.01) and m.maxwell.lam_L is not None
+    assert m.delta == pytest.approx(5.75e-3, rel=0.01) and m.maxwell.lam_L is not None
 
 
 @pytest.mark.parametrize("solver", ["splu", "auto"])

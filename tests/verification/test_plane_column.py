@@ -23,7 +23,7 @@ import scipy.linalg as sla
 from phasefront.energy import Energy, Quartic
 from phasefront.plane import PlaneModel
 from phasefront.plane.march import march
-from phasefront.plane.phases import uniaxial_energy
+from phasefront.plane.phases import critical_shear_modulus
 from phasefront.scenes import Scene
 from phasefront.stepping.model import Control
 
@@ -218,22 +218,70 @@ def test_plateau_matches_travelling_wave_theory(cell_run: tuple) -> None:
     assert np.max(np.abs(p2[late] / plateau - 1)) < 0.01
 
 
-def test_shear_modulus_reduces_to_column_with_uniaxial_energy() -> None:
-    """G > 0: the 2D cell equals the micromorphic column with φ + G/2 (1 − λ)²/λ."""
+def test_shear_modulus_keeps_the_column_of_the_same_energy() -> None:
+    """G > 0: the volumetric energy is φ − G/2 (1 − J)²/J, so the laterally uniform cell is the
+    micromorphic column with φ itself (same discretisation: pressures to 1e-6, fronts 2e-3)."""
     G = 5e3
     sc = scene(G=G, ny=80)
     m = PlaneModel(sc)
     t2, p2, f2 = run_2d(sc, t_end=3.0)
-    eff = uniaxial_energy(Quartic(1e6, 0.8, 1.0, -1000.0), G, axisymmetric=False)
     mx = m.maxwell
     global T_END
     saved, T_END = T_END, 3.0
     try:
-        t1, p1, f1 = micromorphic_1d(eff, 80, m.penalty, m.interface_width, mx.lam_L, mx.lam_H)
+        t1, p1, f1 = micromorphic_1d(Quartic(1e6, 0.8, 1.0, -1000.0), 80, m.penalty,
+                                     m.interface_width, mx.lam_L, mx.lam_H)
     finally:
         T_END = saved
     ep, ef = _compare(t2, p2, f2, t1, p1, f1)
     assert ep < 1e-6 and ef < 2e-3, (ep, ef)
+
+
+@pytest.fixture(scope="module")
+def column_run() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The project's 1D column (phasefront.column), same energy and element size, to 3 s."""
+    column = pytest.importorskip("phasefront.column")
+    sc = Scene.from_dict({"geometry": {"kind": "column", "height": H, "elements": 80},
+                          "material": {"energy": QUARTIC, "viscosity": ETA, "capillarity": KAPPA},
+                          "initial": {"state": "maxwell", "seed": SEED}, "ram": {"velocity": V}})
+    col = column.ColumnModel(sc)
+    st = col.initial_state()
+    d0 = col.diagnostics(st)["ram_displacement"]
+    res = march(col, lambda t: Control("displacement", d0 + V * t, V), 3.0, DT, DT, rtol=1e9)
+    assert res.failures == 0
+    return (np.array([r["time"] for r in res.rows]),
+            np.array([r["ram_pressure"] for r in res.rows]),
+            np.array([r["front_position"] for r in res.rows]))
+
+
+@pytest.mark.parametrize("kind", ["cell", "die"])
+@pytest.mark.parametrize("level", ["moderate", "critical"])
+def test_laterally_uniform_2d_is_the_column_of_the_same_energy_for_any_G(
+        kind: str, level: str, column_run: tuple) -> None:
+    """φ is the uniaxial-strain energy of the 2D models (physics.md §9): the frictionless,
+    laterally uniform cell and die with G = 5 kPa and with the largest G the shear-modulus check
+    accepts (G_c = min φ''/W_s^uni'' outside (λ_H, λ_L): 40.96 kPa plane, 35.2 kPa
+    axisymmetric for this quartic) equal the column with the same φ: ram pressure and front
+    position within 1 % (the issue's tolerance; the micromorphic correction and the front
+    measure are the differences), Maxwell data = pf.maxwell(φ) to 1e-12, the same initial ram
+    displacement to 1e-9 m. G = 0 is test_cell_matches_lead_column_model."""
+    import phasefront as pf
+
+    gc, _ = critical_shear_modulus(Quartic(1e6, 0.8, 1.0, -1000.0), kind == "die")
+    G = 5e3 if level == "moderate" else gc
+    sc = scene(kind, G=G)
+    m = PlaneModel(sc)  # filterwarnings = error: G = G_c is accepted without a warning
+    ref = pf.maxwell(sc.material.energy)
+    for got, want in ((m.maxwell.lam_L, ref.lam_L), (m.maxwell.lam_H, ref.lam_H),
+                      (m.maxwell.p_t, ref.p_t)):
+        assert got == pytest.approx(want, rel=1e-12, abs=0)
+    st = m.initial_state()
+    d_col = H * (1 - ref.lam_L) + SEED * (ref.lam_L - ref.lam_H)  # the column's Maxwell start
+    assert abs(st["ram_displacement"] - d_col) < 0.01 * SEED * (ref.lam_L - ref.lam_H)
+    t2, p2, f2 = run_2d(sc, t_end=3.0)
+    ep, ef = _compare(t2, p2, f2, *column_run)
+    print(f"{kind} G = {G:.5g} Pa: pressure {ep:.2e}, front {ef:.2e}")
+    assert ep < 0.01 and ef < 0.01, (ep, ef)
 
 
 def test_frictionless_die_equals_cell(cell_run: tuple) -> None:

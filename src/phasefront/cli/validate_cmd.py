@@ -50,11 +50,11 @@ def run(args: argparse.Namespace) -> int:
     from ..scenes import validate_physics
 
     validate_physics(scene)  # the checks that need the energy's Maxwell data
-    from ..scenes.physics import missing_nucleation_site
+    from ..scenes.physics import missing_nucleation_site, unstressed_start
 
-    uniform = missing_nucleation_site(scene)
-    if uniform is not None:
-        print(f"warning: {uniform}", file=sys.stderr)
+    for text in (missing_nucleation_site(scene), unstressed_start(scene)):
+        if text is not None:
+            print(f"warning: {text}", file=sys.stderr)
     print(f"OK: {args.scene}")
     if not args.brief:
         print(scene.to_toml(), end="")

@@ -111,11 +111,14 @@ class ColumnModel:
     def _check_physics(self) -> None:
         """Warn when nothing can nucleate a front, without capillarity, or when ``h > δ/4``
         (physics.md §4); only for an energy with a transformation."""
-        from ..scenes.physics import missing_nucleation_site
+        from ..scenes.physics import missing_nucleation_site, unstressed_start
 
         uniform = missing_nucleation_site(self.scene)
         if uniform is not None:
             self._warn(uniform)
+        relaxed = unstressed_start(self.scene)  # p(1) = −φ'(1) ≉ 0 (issue 14)
+        if relaxed is not None:
+            self._warn(relaxed)
         if self.kappa == 0.0:
             self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
                        "pressure, not at the transformation pressure p_t (physics.md §4)")

@@ -28,7 +28,7 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
             beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any, du_a: Any,
             du_t: Any, eps: float, dt: float, tangent: bool, re: Any, Ke_all: Any,
             Ke: Any, cof: Any, HJ: Any, P: Any, A: Any, BA: Any, v: Any, dtau: Any,
-            dtau_du: Any, comp: Any, ncomp: Any) -> float:
+            dtau_du: Any, comp: Any, ncomp: Any, eps_n: float) -> float:
     """One element: ``re[e]``, ``Ke_all[e]`` (with ``tangent``); returns its plate power."""
     nq, nF, nu = B.shape[1], B.shape[2], B.shape[3]
     nn = N.shape[1]
@@ -105,7 +105,10 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 ty += N[q, a] * du_t[node, 1]
             qn = np.sqrt(vx * vx + vy * vy + eps * eps)
             g0, g1 = vx / qn, vy / qn
-            tau = -(P[2] * f2 + P[3] * f3)
+            tau_raw = -(P[2] * f2 + P[3] * f3)
+            qt = np.sqrt(tau_raw * tau_raw + eps_n * eps_n)
+            tau = 0.5 * (tau_raw + qt)  # compressive part ⟨τ⟩ (friction.pos)
+            dpos = 0.5 * (1.0 + tau_raw / qt)
             coef = wq * cp * tau
             power += coef * (g0 * tx + g1 * ty)
             for a in range(nn):
@@ -116,9 +119,11 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                     dtau[i] = -(A[2, i] * f2 + A[3, i] * f3)
                 dtau[2] -= P[2]
                 dtau[3] -= P[3]
+                for i in range(nF):
+                    dtau[i] *= dpos
                 for b in range(nu):
                     dtau_du[b] = bt_dot(B, e, q, b, dtau, comp, ncomp, nn)
-                dtau_dth = H * (cof[2] * f2 + cof[3] * f3)
+                dtau_dth = H * dpos * (cof[2] * f2 + cof[3] * f3)
                 dg00 = (1.0 - g0 * g0) / qn
                 dg01 = -g0 * g1 / qn
                 dg11 = (1.0 - g1 * g1) / qn
@@ -153,7 +158,7 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
 def kernel(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
            beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any, du_a: Any,
            du_t: Any, eps: float, dt: float, tangent: bool, scatter: Any, re: Any,
-           Ke_all: Any, data: Any, nchunk: int) -> float:
+           Ke_all: Any, data: Any, nchunk: int, eps_n: float) -> float:
     """All elements (``nchunk`` parallel chunks), then the serial scatter of ``Ke_all`` into
     the CSR ``data``; returns the plate friction power (see :func:`.fused.element_system`)."""
     ne, nF, nu = B.shape[0], B.shape[2], B.shape[3]
@@ -178,7 +183,7 @@ def kernel(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
         for e in range(chunk * size, min(ne, (chunk + 1) * size)):
             power += element(e, B, N, w, F, s, k, J, shear, beta, H, Ktt, the, cp, cells,
                              du_a, du_t, eps, dt, tangent, re, Ke_all, Ke, cof, HJ, P, A,
-                             BA, v, dtau, dtau_du, comp, ncomp)
+                             BA, v, dtau, dtau_du, comp, ncomp, eps_n)
         plate_power += power
     if tangent:  # serial: elements share CSR entries
         for e in range(ne):

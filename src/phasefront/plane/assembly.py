@@ -54,14 +54,18 @@ class Assembler:
         The stored energy's open domain in ``J``: outside it an assembly returns ``None``.
     mode
         ``"fused"`` or ``"numpy"``.
+    eps_n
+        Regularisation of the compressive part of the wall and plate normal stresses (Pa,
+        :func:`.friction.pos`).
     profile
         Accumulates the assembly time and count (:class:`.newton.StepProfile`).
     """
 
     def __init__(self, geo: ElementGeometry, dofs: DofMap, mat: Material2D, xi_shift: FloatArray,
                  c_plate: float, mu_wall: float, domain: tuple[float, float], mode: str,
-                 profile: Any) -> None:
+                 profile: Any, eps_n: float) -> None:
         self.geo, self.dofs, self.mat = geo, dofs, mat
+        self.eps_n = float(eps_n)
         self.xi_shift, self.c_plate, self.mu_wall = xi_shift, c_plate, mu_wall
         self.domain, self.mode, self.profile = domain, mode, profile
         self.cells = dofs.mesh.cells
@@ -141,7 +145,7 @@ class Assembler:
         if self.c_plate > 0:
             aux["plate_power"] = plate_friction(
                 geo, Bt, c, u, u_n, u_old, dt, eps_v, self.c_plate, F, resp.P, resp.A,
-                resp.cof, H, tangent, r_u, Kuu, Kut)
+                resp.cof, H, tangent, r_u, Kuu, Kut, self.eps_n)
         re = np.hstack([r_u, r_t])
         dofs = self.dofs
         r = np.bincount(dofs.edofs.ravel(), weights=re.ravel(), minlength=dofs.ndof)
@@ -177,7 +181,7 @@ class Assembler:
         re, data, power = fused.element_system(
             geo.B, geo.N, geo.w, F, s, k, J, mat.shear_modulus, mat.isochoric[0], mat.penalty,
             self.Ktt, the, self.c_plate, self.cells, du_a, du_t, eps_v, dt, tangent,
-            dofs.scatter, dofs.nnz)
+            dofs.scatter, dofs.nnz, self.eps_n)
         if self.c_plate > 0:
             aux["plate_power"] = power
         r = np.bincount(dofs.edofs.ravel(), weights=re.ravel(), minlength=dofs.ndof)
@@ -193,7 +197,7 @@ class Assembler:
             r[dofs.n + dofs.ram_nodes] += p_ram * dofs.ram_weights
         if self.mu_wall > 0 and len(dofs.wall_nodes):
             aux["wall_power"] = wall_friction(r, data, dofs, self.mu_wall, u, u_n, u_old, dt,
-                                              eps_v, tangent)
+                                              eps_v, tangent, self.eps_n)
         self.profile.assembly += time.perf_counter() - t0
         self.profile.assemblies += 1
         return r, data, aux

@@ -81,7 +81,7 @@ class DofMap:
         self.node_weight = np.bincount(c.ravel(), weights=np.einsum("eq,qa->ea", geo.w,
                                                                     geo.N).ravel(), minlength=n)
         self._ram_face(geo.axisymmetric)
-        self._walls(ram, bottom)
+        self._walls(ram, bottom, geo.axisymmetric)
         self._fixed_cache: dict[str, tuple[IntArray, NDArray[np.bool_], NDArray[np.bool_]]] = {}
 
     def _ram_face(self, axisymmetric: bool) -> None:
@@ -103,7 +103,7 @@ class DofMap:
         #: Reference ram face area (m per unit thickness, m²/rad axisymmetric).
         self.area = float(wts.sum())
 
-    def _walls(self, ram: str, bottom: str) -> None:
+    def _walls(self, ram: str, bottom: str, axisymmetric: bool) -> None:
         """Fixed dofs of the boundary conditions and the CSR segments of the wall rows."""
         m, n = self.mesh, self.n
         wn = m.wall_normals
@@ -117,6 +117,20 @@ class DofMap:
         self.base_fixed = np.unique(np.concatenate(fixed)).astype(np.int64)
         self.wall_nodes = m.walls
         self.wall_nx = wn[:, 0]
+        #: Wall area per wall node ``∫ N_i dS`` (m per unit thickness; ×r axisymmetric): the
+        #: wall-normal stress of node i is its normal force over this.
+        self.wall_weights = np.zeros(len(m.walls))
+        for side in (-1.0, 1.0):
+            sel = np.flatnonzero(np.sign(self.wall_nx) == side)
+            if len(sel) < 2:
+                continue
+            order = sel[np.argsort(m.points[m.walls[sel], 1])]
+            ys = m.points[m.walls[order], 1]
+            L = np.diff(ys)
+            self.wall_weights[order[:-1]] += L / 2
+            self.wall_weights[order[1:]] += L / 2
+        if axisymmetric:
+            self.wall_weights *= m.points[m.walls, 0]
         # CSR segments of wall x rows and y rows (identical column sets)
         ip = self.indptr.astype(np.int64)
         xr_rows, yr_rows = self.wall_nodes, self.wall_nodes + n

@@ -5,9 +5,14 @@ The backward-Euler step from ``t_n`` to ``t = t_n + Δt`` minimises over ``(u, �
 
 ``Π = ∫ [ψ_v(J, θ) + W_s(F)] dV + ∫ κ/2 |∇θ|² dV`` (+ non-potential wall friction), with
 
-``ψ_v = φ_s(J) − a ξ (J − 1) + η/(2Δt) (J − J_n)² + p_f w Γ((J_s − J)/w) + H_θ/2 (θ − J)²``
+``ψ_v = φ_s(J) − W_s^uni(J) − a ξ (J − 1) + η/(2Δt) (J − J_n)² + p_f w Γ((J_s − J)/w)
++ H_θ/2 (θ − J)²``
 
 - ``J = det F`` (the stretch λ of the 1D model), ``φ_s`` the stored energy (Pa),
+- ``W_s^uni(J) = W_s(F_uni)`` the shear energy in uniaxial strain ``F_uni = diag(1, J[, 1])``
+  (:func:`uniaxial_shear`): subtracting it makes ``φ`` (``material.energy``) the uniaxial-strain
+  energy of the 2D model for any ``G`` — a laterally uniform state has ``ψ_v + W_s = φ_s`` —
+  as the paper defines φ (a frictionless die; physics.md §9),
 - ``a ξ(X)`` the heterogeneity (Pa), ``η`` the viscosity (Pa·s),
 - ``p_f`` the rate-independent frictional resistance acting only while compacting, regularised
   elastically exactly as the 1D column does (:mod:`phasefront.column.local`): a slider of
@@ -35,7 +40,8 @@ from numpy.typing import NDArray
 from ..column.local import clip_between
 from ..energy import Energy
 
-__all__ = ["Material2D", "PointResponse", "jacobian", "point_response", "volumetric_response"]
+__all__ = ["Material2D", "PointResponse", "jacobian", "point_response", "volumetric_response",
+           "uniaxial_shear"]
 
 FloatArray = NDArray[np.float64]
 
@@ -96,12 +102,33 @@ def jacobian(F: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     return J2 * f33, cof, H
 
 
+def uniaxial_shear(J: FloatArray, G: float, axisymmetric: bool, want_energy: bool = True
+                   ) -> tuple[FloatArray | float, FloatArray, FloatArray]:
+    """``W_s^uni(J)``, its first and second derivatives (Pa) in uniaxial strain.
+
+    Plane, ``F = diag(1, J)``: ``tr C = 1 + J²``, ``W = G/2 (tr C/J − 2) = G/2 (1 − J)²/J``,
+    ``W' = G/2 (1 − J⁻²)``, ``W'' = G/J³``. Axisymmetric, ``F = diag(1, J, 1)`` (r, z, θ):
+    ``I₁ = 2 + J²``, ``W = G/2 (I₁ J^{−2/3} − 3)``, ``W' = 2G/3 (J^{1/3} − J^{−5/3})``,
+    ``W'' = 2G/9 (J^{−2/3} + 5 J^{−8/3})``. All vanish at ``J = 1`` except ``W''``
+    (``G``, resp. ``4G/3``). ``W`` is 0 unless ``want_energy``.
+    """
+    if axisymmetric:
+        c = J ** (1.0 / 3.0)
+        W = 0.5 * G * ((2.0 + J * J) / (c * c) - 3.0) if want_energy else 0.0
+        dW = (2.0 * G / 3.0) * (c - 1.0 / (c * c * J))
+        d2W = (2.0 * G / 9.0) * (1.0 / (c * c) + 5.0 / (c * c * J * J))
+        return W, dW, d2W
+    W = 0.5 * G * (1.0 - J) ** 2 / J if want_energy else 0.0
+    return W, 0.5 * G * (1.0 - 1.0 / (J * J)), G / (J * J * J)
+
+
 def volumetric_response(mat: Material2D, J: FloatArray, theta: FloatArray, J_n: FloatArray,
                         dt: float, xi_shift: FloatArray | float = 0.0,
                         J_s: FloatArray | None = None, lower: FloatArray | float = 0.0,
                         want_energy: bool = True) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``s = ∂ψ_v/∂J`` (Pa), ``k = ∂²ψ_v/∂J²`` (Pa) and ``ψ_v`` (J/m³; zeros unless
-    ``want_energy``) at the quadrature points; arguments as :func:`point_response`."""
+    ``want_energy``) at the quadrature points; arguments as :func:`point_response`. Both
+    assembly paths (numpy and fused) take ``s`` and ``k`` from here."""
     rate = (J - J_n) / dt
     H = mat.penalty
     eta = mat.viscosity
@@ -111,6 +138,12 @@ def volumetric_response(mat: Material2D, J: FloatArray, theta: FloatArray, J_n: 
         k = mat.stored.d2phi(J) + eta / dt + H
     energy = ((phi - xi_shift * (J - 1) + 0.5 * eta * dt * rate**2 + 0.5 * H * (theta - J) ** 2)
               if want_energy else np.zeros_like(J))
+    if mat.shear_modulus > 0:  # φ_s − W_s^uni: the uniaxial-strain energy is φ_s
+        W, dW, d2W = uniaxial_shear(J, mat.shear_modulus, mat.axisymmetric, want_energy)
+        s = s - dW
+        k = k - d2W
+        if want_energy:
+            energy = energy - W
     if mat.p_f > 0 and J_s is not None:
         w = mat.resistance_stretch
         G_, g, dg = clip_between((J_s - J) / w, lower)

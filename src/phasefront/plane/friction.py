@@ -4,14 +4,22 @@
   ``ε → 0``; ``ε = s/Δt`` with ``s`` the friction slip (m; ``numerics.friction_slip`` × H,
   defaulted by :meth:`phasefront.scenes.sections.Numerics.slip`), i.e. ``sgn(Δu/s)`` of the
   slip from the anchors — rate-independent like the column's regularisation.
+- **Walls and plates push, never pull** (physics.md §9): friction is proportional to the
+  *compressive part* of the normal stress, ``⟨σ_n⟩ = ½(σ_n + √(σ_n² + ε_n²))`` (:func:`pos`),
+  a smooth (C^∞) positive part so Newton stays smooth; ``ε_n = 10⁻³ p_s`` (:data:`NORMAL_EPS`
+  × the model's pressure scale ``p_s``): ``⟨σ_n⟩ = ε_n/2`` at zero stress, ``< ε_n²/(4|σ_n|)``
+  in tension, and within ``ε_n²/(4σ_n)`` of ``σ_n`` in compression. A state in tension
+  (unloading, an energy not stress-free at λ = 1) releases the walls.
 - **Plates** (quasi-2D cell of gap ``t``): a body force per reference area
-  ``b = −c_p τ sgn_ε(u̇)``, ``c_p = 2 μ_p K/t`` (1/m), ``τ = J p`` with ``p = −σ_yy`` the axial
+  ``b = −c_p ⟨τ⟩ sgn_ε(u̇)``, ``c_p = 2 μ_p K/t`` (1/m), ``τ = J p`` with ``p = −σ_yy`` the axial
   (Cauchy) pressure, so ``τ = −(P Fᵀ)_yy``; the factor ``J`` is the current plate contact area
   per reference area (physics.md §3, §9).
 - **Side / die walls**: nodal Coulomb forces. The wall-normal force of a wall node is the
   reaction of its normal constraint, ``N_i = −n_i · r_i`` (``r`` the residual without wall
-  friction, ``n`` the outward normal); the tangential force is ``−μ_w N_i sgn_ε(u̇_t,i)``. Its
-  linearisation uses the rows of the internal tangent (``∂N_i/∂u = −n_i · K_i``).
+  friction, ``n`` the outward normal; ``N_i > 0`` compressive); the tangential force is
+  ``−μ_w ⟨N_i⟩ sgn_ε(u̇_t,i)`` with ``⟨N_i⟩ = a_i ⟨N_i/a_i⟩`` (``a_i`` the node's wall area, so
+  ``ε_n`` is a stress). Its linearisation uses the rows of the internal tangent
+  (``∂N_i/∂u = −n_i · K_i``).
 """
 
 from __future__ import annotations
@@ -21,10 +29,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["sgn", "dsgn", "vector_sgn", "plate_friction", "wall_friction"]
+__all__ = ["sgn", "dsgn", "vector_sgn", "pos", "plate_friction", "wall_friction", "NORMAL_EPS"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+#: ``ε_n`` of the compressive part :func:`pos`, in units of the model's pressure scale.
+NORMAL_EPS = 1e-3
+
+
+def pos(x: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
+    """Smooth positive part ``⟨x⟩ = ½(x + √(x² + ε²))`` and its derivative
+    ``½(1 + x/√(x² + ε²))``."""
+    q = np.sqrt(x * x + eps * eps)
+    return 0.5 * (x + q), 0.5 * (1.0 + x / q)
 
 
 def sgn(v: FloatArray, eps: float) -> FloatArray:
@@ -48,21 +66,23 @@ def vector_sgn(v: FloatArray, eps: float) -> tuple[FloatArray, FloatArray]:
 def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n: FloatArray,
                    u_old: FloatArray | None, dt: float, eps: float, cp: float, F: FloatArray,
                    P: FloatArray, A: FloatArray, cof: FloatArray, penalty: float, tangent: bool,
-                   r_u: FloatArray, Kuu: FloatArray | None, Kut: FloatArray | None) -> float:
-    """Add the plate friction ``b = −c_p τ sgn_ε(u̇)`` (numpy reference path) to the element
+                   r_u: FloatArray, Kuu: FloatArray | None, Kut: FloatArray | None,
+                   eps_n: float) -> float:
+    """Add the plate friction ``b = −c_p ⟨τ⟩ sgn_ε(u̇)`` (numpy reference path) to the element
     residuals ``r_u (ne, 2nn)`` and, with ``tangent``, its linearisation to ``Kuu``, ``Kut``,
     in place; returns its power ``Σ_q w c_p τ g·u̇_true`` (W per unit thickness).
 
     ``geo`` is the :class:`.kinematics.ElementGeometry`, ``Bt`` its ``B`` as
     ``(ne, nq, 2nn, nF)``; ``u_n`` are the friction anchors (slip ``u − u_n``), ``u_old`` the previous step (the true
     velocity of the power; ``None``: the anchors); ``P``, ``A``, ``cof`` the stress, tangent and
-    ``∂J/∂F`` at the quadrature points; ``penalty`` ``H_θ`` (``∂P/∂θ = −H_θ cof``).
+    ``∂J/∂F`` at the quadrature points; ``penalty`` ``H_θ`` (``∂P/∂θ = −H_θ cof``); ``eps_n``
+    the regularisation of the compressive part ``⟨τ⟩`` (Pa).
     """
     nn = cells.shape[1]
     w = geo.w
     vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[cells]) / dt
     g, dg = vector_sgn(vq, eps)
-    tau = -(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3])
+    tau, dpos = pos(-(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3]), eps_n)
     coef = w * cp * tau
     r_u[:, :nn] += (coef * g[..., 0]) @ geo.N
     r_u[:, nn:] += (coef * g[..., 1]) @ geo.N
@@ -74,8 +94,9 @@ def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n
         dtau = -(A[..., 2, :] * F[..., 2, None] + A[..., 3, :] * F[..., 3, None])
         dtau[..., 2] -= P[..., 2]
         dtau[..., 3] -= P[..., 3]
+        dtau *= dpos[..., None]  # ∂⟨τ⟩ = ⟨⟩' ∂τ
         dtau_du = np.einsum("eqbl,eql->eqb", Bt, dtau)  # (ne, nq, 2nn)
-        dtau_dth = H * (cof[..., 2] * F[..., 2] + cof[..., 3] * F[..., 3])
+        dtau_dth = H * dpos * (cof[..., 2] * F[..., 2] + cof[..., 3] * F[..., 3])
         NT = geo.N.T[None]  # (1, nn, nq)
         for ci in range(2):
             sl = slice(ci * nn, (ci + 1) * nn)
@@ -90,20 +111,23 @@ def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n
 
 def wall_friction(r: FloatArray, data: FloatArray, dofs: Any, mu: float, u: FloatArray,
                   u_n: FloatArray, u_old: FloatArray | None, dt: float, eps: float,
-                  tangent: bool) -> float:
-    """Add the side/die-wall Coulomb forces ``−μ_w N_i sgn_ε(u̇_y,i)`` to the global residual
+                  tangent: bool, eps_n: float) -> float:
+    """Add the side/die-wall Coulomb forces ``−μ_w ⟨N_i⟩ sgn_ε(u̇_y,i)`` to the global residual
     ``r`` and, with ``tangent``, their linearisation to the CSR ``data``, in place (``dofs`` a
-    :class:`phasefront.plane.dofs.DofMap`); returns their power (W per unit thickness)."""
+    :class:`phasefront.plane.dofs.DofMap`; ``eps_n`` the regularisation of the compressive part
+    in Pa); returns their power (W per unit thickness)."""
     n = dofs.n
     wn, nx = dofs.wall_nodes, dofs.wall_nx
-    N = -nx * r[wn]
+    a = np.maximum(dofs.wall_weights, 1e-300)
+    sn, dpos = pos(-nx * r[wn] / a, eps_n)  # compressive part of the wall-normal stress
+    N = a * sn
     vy = (u[wn, 1] - u_n[wn, 1]) / dt
     gy = sgn(vy, eps)
     r[n + wn] += mu * N * gy
     vy_true = vy if u_old is None else (u[wn, 1] - u_old[wn, 1]) / dt
     power = float((mu * N * gy * vy_true).sum())
     if tangent:
-        coeff = mu * gy * (-nx)
+        coeff = mu * gy * dpos * (-nx)
         data[dofs.wall_seg_y] += coeff[dofs.wall_seg_owner] * data[dofs.wall_seg_x]
         data[dofs.diag[n + wn]] += mu * N * dsgn(vy, eps) / dt
     return power

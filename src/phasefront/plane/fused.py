@@ -1,6 +1,6 @@
 """Fused element loop of the 2D residual and tangent (numba), the fast twin of the numpy path.
 
-:meth:`PlaneModel._assemble` evaluates, per quadrature point, the volumetric stress
+:class:`.assembly.Assembler` evaluates, per quadrature point, the volumetric stress
 ``s = ∂ψ_v/∂J`` and its derivative ``k`` with numpy (they call the user's energy), then either
 builds the element vectors and matrices with batched numpy products (the reference path) or
 hands ``s``, ``k`` to :func:`element_system`, which does the rest in one compiled pass without
@@ -11,8 +11,8 @@ hands ``s``, ``k`` to :func:`element_system`, which does the rest in one compile
   + β(β+1)/2 I₁ J^{−β}/J² cof⊗cof − β/2 I₁ J^{−β}/J ∂²J/∂F²]``,
 - ``r_u = Σ_q w Bᵀ P``, ``K_uu = Σ_q w Bᵀ A B``, ``K_uθ = −H_θ Σ_q w (Bᵀ cof) Nᵀ``,
   ``r_θ = K_θθ θ_e − H_θ Σ_q w J N``,
-- the plate friction body force ``b = −c_p τ sgn_ε(u̇)``, ``τ = −(P Fᵀ)_yy``, and its
-  linearisation (:mod:`phasefront.plane.friction`),
+- the plate friction body force ``b = −c_p ⟨τ⟩ sgn_ε(u̇)``, ``τ = −(P Fᵀ)_yy``, ``⟨τ⟩`` its
+  compressive part, and its linearisation (:mod:`phasefront.plane.friction`),
 
 and adds the element matrices straight into the CSR data. Identical to the numpy path to
 rounding (``tests/unit/test_plane_fused.py``). Measured on the 100 × 100 paper cell (plates,
@@ -59,7 +59,7 @@ def deformation(B: Any, cells: Any, u: Any) -> tuple[np.ndarray, np.ndarray]:
 def element_system(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
                    beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any,
                    du_a: Any, du_t: Any, eps: float, dt: float, tangent: bool, scatter: Any,
-                   nnz: int) -> tuple[np.ndarray, np.ndarray, float]:
+                   nnz: int, eps_n: float) -> tuple[np.ndarray, np.ndarray, float]:
     """Element residuals ``(ne, 3 nn)``, the CSR tangent data (``nnz``, empty without
     ``tangent``) and the plate friction power ``Σ_q w c_p τ g·u̇`` (W per unit thickness).
 
@@ -68,7 +68,7 @@ def element_system(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear
     ``du_a (n, 2)`` the nodal slip rate of the plate friction from its anchors and ``du_t`` the
     true velocity of its power (m/s; unused when ``cp = 0``); ``scatter`` the element-to-CSR
     map. ``shear`` is ``G`` (Pa), ``beta`` the isochoric exponent, ``H`` the micromorphic
-    penalty.
+    penalty, ``eps_n`` the regularisation of ``⟨τ⟩`` (Pa).
     """
     kernel, _, threads = _kernels()
     ne, nq, nF, nu = B.shape
@@ -78,5 +78,5 @@ def element_system(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear
     Ke_all = np.empty((ne, nd, nd) if tangent else (1, 1, 1))
     power = kernel(B, N, w, F, s, k, J, float(shear), float(beta), float(H), Ktt, the,
                    float(cp), cells, du_a, du_t, float(eps), float(dt), bool(tangent), scatter,
-                   re, Ke_all, data, 8 * threads)
+                   re, Ke_all, data, 8 * threads, float(eps_n))
     return re, data, float(power)

@@ -31,7 +31,8 @@ axis ``u_r = 0``.
 The rooms: :mod:`.forms` (the pointwise law), :mod:`.friction` (wall and plate terms),
 :mod:`.dofs` (mesh, dofs, constraints), :mod:`.assembly` (residual and tangent, numpy or
 fused numba), :mod:`.newton` (modified Newton, line search, factor reuse), :mod:`.outputs`
-(history rows, frames); this module holds the parameters and the stepping contract
+(history rows, frames), :mod:`.failure` (why a step failed: which term, where); this module
+holds the parameters and the stepping contract
 (:mod:`phasefront.stepping.model`).
 """
 
@@ -43,20 +44,22 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..scenes.physics import pressure_scale, unstressed_start
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from . import fused
 from .assembly import Assembler, AssemblyResult
 from .dofs import DofMap, build_mesh
+from .failure import describe_failure
 from .forms import Material2D
+from .friction import NORMAL_EPS
 from .front import front_depths
 from .kinematics import ElementGeometry, element_geometry
 from .linear_solver import LinearSolver, make_solver
 from .mesh import PlaneMesh
 from .newton import NewtonSolver, StepProfile
 from .outputs import Reporter
-from .phases import (MaxwellData, critical_shear_modulus, maxwell_data, nonconvexity,
-                     uniaxial_energy)
+from .phases import MaxwellData, critical_shear_modulus, maxwell_data, nonconvexity
 
 __all__ = ["PlaneModel", "build_plane_model", "StepProfile"]
 
@@ -105,8 +108,9 @@ class PlaneModel:
             stored, p_f = energy, 0.0
         self.energy = energy
         self.stored = stored
-        self.uniaxial = uniaxial_energy(energy, mat.shear_modulus, self.axisymmetric)
-        self.maxwell: MaxwellData = maxwell_data(self.uniaxial)
+        #: ``pf.maxwell(φ)``: φ is the uniaxial-strain energy of the 2D model for any G
+        #: (:mod:`.phases`).
+        self.maxwell: MaxwellData = maxwell_data(energy)
         nan = float("nan")
         #: Maxwell data for :class:`phasefront.result.Result` (NaN without a transformation).
         self.mx = self.maxwell if self.maxwell.lam_L is not None else MaxwellData(nan, nan, nan)
@@ -138,7 +142,8 @@ class PlaneModel:
         self.dofs = DofMap(self.mesh, self.geo, walls.ram, walls.bottom)
         self.n, self.ndof = self.dofs.n, self.dofs.ndof
         self.assembler = Assembler(self.geo, self.dofs, self.mat, self.xi_shift, self.c_plate,
-                                   self.mu_wall, (lo, hi), self.assembly, self.profile)
+                                   self.mu_wall, (lo, hi), self.assembly, self.profile,
+                                   NORMAL_EPS * pressure_scale(energy))
         symmetric = self.c_plate == 0.0 and self.mu_wall == 0.0
         self.solver: LinearSolver = make_solver(linear_solver, symmetric=symmetric,
                                                 ndof=self.ndof)
@@ -168,21 +173,29 @@ class PlaneModel:
         warnings.warn(message, stacklevel=4)
 
     def _check_physics(self, stored: Any) -> None:
-        """Warn when the shear term makes a nonconvex φ convex in uniaxial strain (no
-        transformation possible), without capillarity, or when ``h > δ/4`` (physics.md §4)."""
+        """Warn when ``material.shear_modulus`` makes the volumetric energy ``φ_s − W_s^uni``
+        nonconvex outside the transformation range (:func:`.phases.critical_shear_modulus`),
+        when a relaxed start is not stress-free
+        (:func:`phasefront.scenes.physics.unstressed_start`), when nothing nucleates a front, without capillarity, or when ``h > δ/4`` (physics.md
+        §4)."""
         mat = self.scene.material
         G = float(mat.shear_modulus)
-        nonconvex_1d = nonconvexity(stored) > 0
-        #: Interface width δ = [λ] √(κ/(2 max ΔW)) of the uniaxial energy (m); 0 if convex.
+        #: Largest G the volumetric energy allows (Pa) and the stretch that limits it.
+        self.shear_limit = critical_shear_modulus(stored, self.axisymmetric, self.maxwell)
+        gc, lam_c = self.shear_limit
+        if G > gc:
+            self._warn(f"material.shear_modulus = {G:.4g} Pa makes the volumetric energy "
+                       f"φ − W_s^uni nonconvex at J = {lam_c:.4g}, outside the transformation "
+                       f"range (φ'' < W_s^uni''): 2D states away from uniaxial strain are "
+                       f"unstable there (isotropic collapse, inverted elements); use G ≤ "
+                       f"{gc:.4g} Pa for this energy")
+        relaxed = unstressed_start(self.scene)
+        if relaxed is not None:
+            self._warn(relaxed)
+        #: Interface width δ = [λ] √(κ/(2 max ΔW)) of the uniaxial energy φ (m); 0 if convex.
         self.delta = 0.0
         if self.maxwell.lam_L is None:
-            if nonconvex_1d and G > 0:
-                gc = critical_shear_modulus(stored, self.axisymmetric)
-                self._warn(f"material.shear_modulus = {G:.4g} Pa makes the uniaxial energy "
-                           f"φ + W_s convex: no transformation is possible (the stored energy alone "
-                           f"is nonconvex); use G well below {gc:.3g} Pa")
-            # a convex φ is a legitimate choice (Janssen compaction): no warning
-            return
+            return  # a convex φ is a legitimate choice (Janssen compaction): no warning
         from ..scenes.physics import missing_nucleation_site
 
         uniform = missing_nucleation_site(self.scene)
@@ -194,7 +207,7 @@ class PlaneModel:
             return
         from ..column.model import interface_width
 
-        self.delta = interface_width(self.uniaxial, self.maxwell, float(mat.capillarity))
+        self.delta = interface_width(self.energy, self.maxwell, float(mat.capillarity))
         h = self.mesh.h_max
         if h > 0.25 * self.delta:
             n_need = int(np.ceil(4 * self.mesh.height / self.delta))
@@ -340,7 +353,13 @@ class PlaneModel:
         res = self.newton.solve(u, theta, assemble, kind, record, t, int(num.max_newton),
                                 float(num.newton_tol))
         if not res.converged:
-            return StepOutcome(None, False, res.iterations, res.reason, res.norm)
+            def assemble_with(asm: Assembler, uu: FloatArray, tt: FloatArray) -> Any:
+                return asm(uu, tt, J_star, u_anchor, dt, False, eps_v, p_ram, J_s, dt_eff,
+                           u_old=u_n, lower=lower)
+
+            load = float(control.value) if kind == "pressure" else float(state["ram_pressure"])
+            why = describe_failure(self, res, kind, assemble_with, load, u_anchor)
+            return StepOutcome(None, False, res.iterations, why, res.norm)
         assert res.r is not None
         new = self._new_state(state, t, dt, res.u, res.theta, res.r, res.aux, kind, control,
                               J_star, dt_eff, lower)

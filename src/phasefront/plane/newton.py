@@ -66,6 +66,10 @@ class NewtonResult:
     converged: bool
     reason: str
     norm: float
+    #: The last Newton direction ``(Δu, Δθ)`` (``None`` before the first solve) and how many of
+    #: its line-search trials left the energy's domain (for the failure diagnosis).
+    direction: tuple[FloatArray, FloatArray] | None = None
+    trials_outside: int = 0
 
 
 class NewtonSolver:
@@ -195,10 +199,13 @@ class NewtonSolver:
         pending: Any = None  # the tangent at u, θ if the accepted trial already assembled it
         prev_norm = np.inf
 
+        direction: tuple[FloatArray, FloatArray] | None = None
+        outside = 0
+
         def fail(reason: str, log: str | None = None) -> NewtonResult:
             if log is not None:
                 self.profile.newton_failures.append((t, log))
-            return NewtonResult(u, theta, r, aux, it, False, reason, norm)
+            return NewtonResult(u, theta, r, aux, it, False, reason, norm, direction, outside)
 
         while not converged and it < max_it:
             it += 1
@@ -220,6 +227,7 @@ class NewtonSolver:
                 return fail("nan")
             du = np.column_stack([dx[:n], dx[n: 2 * n]])
             dth = dx[2 * n:]
+            direction, outside = (du, dth), 0
             trial: Any = None
             if not fresh:  # reused factors: accept only a clear contraction
                 trial = assemble(u + du, theta + dth, False)
@@ -246,6 +254,8 @@ class NewtonSolver:
                         if nt < (1 - 1e-4 * alpha) * norm or nt <= tol:
                             accepted = True
                             break
+                    else:
+                        outside += 1
                     alpha *= 0.5
                 if not accepted:
                     self.stale = True

@@ -1,11 +1,18 @@
-"""Maxwell data of the uniaxial response the 2D models see: ``φ_1(λ) = φ(λ) + W_s(λ)``.
+"""Maxwell data of the 2D models, and the largest shear modulus their volumetric energy allows.
 
-In uniaxial strain (``F = diag(1, λ[, 1])``, the laterally uniform state of a slip cell/die)
-the isochoric shear term adds ``W_s = G/2 (1 − λ)²/λ`` (plane) or
-``G/2 ((2 + λ²) λ^{−2/3} − 3)`` (axisymmetric) to the stored energy, so a 2D run reduces to
-the 1D column with ``φ_1`` (equal to φ when ``G = 0``). This module finds ``λ_L > λ_H`` and
-``p_t`` of ``φ_1`` (with :mod:`phasefront.common_tangent`) — used for the phase threshold
-``(λ_L + λ_H)/2``, the Maxwell initial state and scales.
+The 2D volumetric energy is ``φ_s(J) − W_s^uni(J)`` (:func:`phasefront.plane.forms.uniaxial_shear`),
+so in uniaxial strain (``F = diag(1, λ[, 1])``, the laterally uniform state of a slip cell or
+die) the 2D energy is φ itself for any ``G``: the Maxwell data of a 2D model are
+``pf.maxwell(φ)`` — the same construction as the column's (:func:`maxwell_data`), used for the
+phase threshold ``(λ_L + λ_H)/2``, the Maxwell initial state and scales.
+
+The price is a volumetric part ``φ_v = φ − W_s^uni`` that is softer than φ by
+``W_s^uni'' = G/J³`` (plane) or ``2G/9 (J^{−2/3} + 5J^{−8/3})`` (axisymmetric). Where
+``φ_v'' < 0`` outside the transformation range the 2D bulk response is unstable (a state that
+is not laterally uniform can lower its energy by changing volume isotropically; under all-round
+pressure it collapses, and ``φ_v → −∞`` as ``J → 0`` when ``W_s^uni`` outgrows φ: elements
+invert). :func:`critical_shear_modulus` is the largest ``G`` keeping ``φ_v'' ≥ 0`` on the
+reachable range outside ``(λ_H, λ_L)`` (:func:`stable_range`).
 """
 
 from __future__ import annotations
@@ -15,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..energy import Custom, Energy
+from ..energy import Energy
 
-__all__ = ["MaxwellData", "uniaxial_energy", "maxwell_data", "critical_shear_modulus",
+__all__ = ["MaxwellData", "maxwell_data", "critical_shear_modulus", "stable_range",
            "nonconvexity"]
 
 FloatArray = NDArray[np.float64]
@@ -39,65 +46,60 @@ class MaxwellData:
         return 0.5 * (self.lam_L + self.lam_H)
 
 
-def uniaxial_energy(energy: Energy, shear_modulus: float, axisymmetric: bool) -> Energy:
-    """``φ(λ) + W_s(λ)`` in uniaxial strain (see module docstring); ``energy`` itself if G = 0."""
-    G = float(shear_modulus)
-    if G == 0:
-        return energy
-
-    def ws(lam: FloatArray) -> FloatArray:
-        if axisymmetric:
-            return 0.5 * G * ((2 + lam**2) * lam ** (-2 / 3) - 3)
-        return 0.5 * G * (1 - lam) ** 2 / lam
-
-    def dws(lam: FloatArray) -> FloatArray:
-        if axisymmetric:
-            return 0.5 * G * (2 * lam ** (1 / 3) - (2 / 3) * (2 + lam**2) * lam ** (-5 / 3))
-        return 0.5 * G * (1 - lam**-2)
-
-    def d2ws(lam: FloatArray) -> FloatArray:
-        if axisymmetric:
-            return 0.5 * G * ((2 / 3) * lam ** (-2 / 3) - (4 / 3) * lam ** (-2 / 3)
-                              + (10 / 9) * (2 + lam**2) * lam ** (-8 / 3))
-        return G / lam**3
-
-    return energy + Custom(ws, dws, d2ws, domain=(1e-6, 1e6))  # type: ignore[call-arg]
-
-
-def _d2ws_unit(lam: FloatArray, axisymmetric: bool) -> FloatArray:
-    """``∂²W_s/∂λ²`` for ``G = 1`` (1/… dimensionless factor of G)."""
-    if axisymmetric:
-        return 0.5 * ((2 / 3) * lam ** (-2 / 3) - (4 / 3) * lam ** (-2 / 3)
-                      + (10 / 9) * (2 + lam**2) * lam ** (-8 / 3))
-    return 1.0 / lam**3
-
-
-def critical_shear_modulus(energy: Energy, axisymmetric: bool, n: int = 4001) -> float:
-    """Smallest ``G`` that makes ``φ + W_s`` convex: ``min over φ'' < 0 of −φ''/W_s''(λ; G=1)``
-    (Pa); ``0`` for a convex ``φ``. Below it the uniaxial energy keeps a spinodal range, which
-    is necessary (not sufficient for a Maxwell plateau close to φ's) for a transformation."""
-    lo, hi = energy.domain
-    lam = np.linspace(max(lo, 0.3), min(hi, 1.2), n)[1:-1]
-    with np.errstate(all="ignore"):
-        d2 = np.asarray(energy.d2phi(lam), dtype=float)
-    neg = np.isfinite(d2) & (d2 < 0)
-    if not np.any(neg):
-        return 0.0
-    return float(np.max(-d2[neg] / _d2ws_unit(lam[neg], axisymmetric)))
-
-
 def maxwell_data(energy: Energy) -> MaxwellData:
-    """Maxwell data of ``energy`` on its domain ∩ (0, 1.2]: the first transformation met in
-    compaction (:func:`phasefront.common_tangent.maxwell`); ``None`` values when convex there."""
+    """``pf.maxwell(energy)`` (:func:`phasefront.common_tangent.maxwell`, the column's
+    construction) as :class:`MaxwellData`; ``None`` values when ``energy`` is convex."""
     from ..common_tangent import maxwell
     from ..errors import NoTransformation
 
-    lo, hi = energy.domain
     try:
-        r = maxwell(energy, within=(lo, min(hi, 1.2)))
+        r = maxwell(energy)
     except NoTransformation:
         return MaxwellData(None, None, None)
     return MaxwellData(float(r.lam_L), float(r.lam_H), float(r.p_t))
+
+
+def _d2ws_unit(lam: FloatArray, axisymmetric: bool) -> FloatArray:
+    """``W_s^uni''(λ)`` for ``G = 1`` (dimensionless)."""
+    if axisymmetric:
+        return (2.0 / 9.0) * (lam ** (-2.0 / 3.0) + 5.0 * lam ** (-8.0 / 3.0))
+    return 1.0 / lam**3
+
+
+def stable_range(energy: Energy, mx: MaxwellData) -> list[tuple[float, float]]:
+    """The stretch intervals where ``φ_v`` must stay convex: ``[λ_H − [λ], λ_H]`` and
+    ``[λ_L, 1 + [λ]/2]`` with ``[λ] = λ_L − λ_H`` (the compaction a run reaches beyond the
+    transformation, and unloading into tension), clipped to the energy's domain; ``[0.5, 1.1]``
+    for a convex energy (50 % compaction, 10 % tension)."""
+    lo, hi = energy.domain
+    if mx.lam_L is None or mx.lam_H is None:
+        return [(max(lo, 0.5), min(hi, 1.1))]
+    jump = mx.lam_L - mx.lam_H
+    return [(max(lo, mx.lam_H - jump), mx.lam_H), (mx.lam_L, min(hi, 1.0 + 0.5 * jump))]
+
+
+def critical_shear_modulus(energy: Energy, axisymmetric: bool, mx: MaxwellData | None = None,
+                           n: int = 2001) -> tuple[float, float]:
+    """The largest ``G`` with ``φ_v'' = φ'' − W_s^uni'' ≥ 0`` on :func:`stable_range`:
+    ``G_c = min φ''(λ)/W_s^uni''(λ; G = 1)`` (Pa), and the stretch where the minimum is
+    (``G_c`` is where ``φ_v''`` first turns negative as ``G`` grows). ``mx`` defaults to
+    :func:`maxwell_data` of ``energy``."""
+    mx = maxwell_data(energy) if mx is None else mx
+    best, where = np.inf, float("nan")
+    for a, b in stable_range(energy, mx):
+        if not b > a:
+            continue
+        lam = np.linspace(a, b, n)
+        if lam[0] <= energy.domain[0]:
+            lam = lam[1:]
+        with np.errstate(all="ignore"):
+            ratio = np.asarray(energy.d2phi(lam), dtype=float) / _d2ws_unit(lam, axisymmetric)
+        ok = np.isfinite(ratio)
+        if np.any(ok):
+            i = int(np.argmin(np.where(ok, ratio, np.inf)))
+            if ratio[i] < best:
+                best, where = float(ratio[i]), float(lam[i])
+    return max(best, 0.0), where
 
 
 def nonconvexity(stored: Energy, window: MaxwellData | None = None) -> float:

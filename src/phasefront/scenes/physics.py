@@ -20,11 +20,19 @@ reports it as a numerical failure (``Result.stop_reason``) and keeps what it com
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from ..errors import NoTransformation, SceneError
 from .scene import Scene
 
-__all__ = ["validate_physics", "required_stretch_range", "missing_nucleation_site"]
+__all__ = ["validate_physics", "required_stretch_range", "missing_nucleation_site",
+           "pressure_scale", "relaxed_stress", "unstressed_start", "RELAXED_TOLERANCE"]
+
+#: Largest ``|p(1)|`` of a relaxed start, relative to :func:`pressure_scale`, that counts as
+#: stress-free (:func:`unstressed_start`).
+RELAXED_TOLERANCE = 1e-2
 
 
 def _maxwell(scene: Scene):  # type: ignore[no-untyped-def]
@@ -140,3 +148,58 @@ def missing_nucleation_site(scene: Scene) -> str | None:
             "seed the state stays uniform and compacts homogeneously through the spinodal range "
             "(no front forms); set heterogeneity.amplitude, walls.friction or "
             "initial.state = \"maxwell\"")
+
+
+def pressure_scale(energy: Any) -> float:
+    """The energy's pressure scale (Pa): ``max(|p_t|, p_spinodal_L − p_t)`` with a
+    transformation, the pressure of a 1 % compaction ``0.01 |φ''(1)|`` for a convex energy (the
+    column's scale; at least 1e-12)."""
+    from ..common_tangent import maxwell
+
+    try:
+        mx = maxwell(energy)
+        return float(max(abs(mx.p_t), mx.p_spinodal_L - mx.p_t, 1e-12))
+    except (NoTransformation, ValueError, ArithmeticError):
+        with np.errstate(all="ignore"):
+            k1 = abs(float(np.asarray(energy.d2phi(1.0))))
+        return max(0.01 * k1 if np.isfinite(k1) else 1.0, 1e-12)
+
+
+def relaxed_stress(scene: Scene) -> tuple[float, float]:
+    """``p(1) = −φ'(1)`` (Pa) of the stored energy the models use — without ``φ_f`` when
+    ``material.friction_dissipation`` treats it as dissipation — and :func:`pressure_scale` of
+    ``material.energy``."""
+    mat = scene.material
+    energy = mat.energy
+    stored = energy.split_dissipation()[0] if mat.friction_dissipation else energy
+    with np.errstate(all="ignore"):
+        p1 = -float(np.asarray(stored.dphi(1.0)))
+    return p1, pressure_scale(energy)
+
+
+def unstressed_start(scene: Scene) -> str | None:
+    """A warning text when a relaxed start (``λ = 1``) is not stress-free, else ``None``.
+
+    Stress-free means ``|p(1)| ≤`` :data:`RELAXED_TOLERANCE` × :func:`pressure_scale` (1 %:
+    20 Pa for the default RingBuckling, whose stored part has ``p(1) = −2.2 Pa`` — the tail of
+    the buckling term at λ = 1, 0.11 % of ``p_t``). Otherwise the "relaxed" state is loaded from the start: in
+    tension (``p(1) < 0``) the walls release it and the ram pulls until compaction takes over;
+    in compression it is not in equilibrium at ``d = 0``. Only for ``initial.state =
+    "relaxed"`` and an energy defined at λ = 1."""
+    energy = scene.material.energy
+    if scene.initial.state != "relaxed" or getattr(energy, "batch_shape", ()):
+        return None
+    lo, hi = (float(v) for v in energy.domain)
+    if not lo < 1.0 < hi:
+        return None
+    p1, scale = relaxed_stress(scene)
+    if not np.isfinite(p1) or abs(p1) <= RELAXED_TOLERANCE * scale:
+        return None
+    state = "tension" if p1 < 0 else "compression"
+    without = (" (without φ_f, treated as dissipation)"
+               if scene.material.friction_dissipation and
+               float(np.asarray(energy.split_dissipation()[1])) != 0.0 else "")
+    return (f"material.energy: the relaxed start λ = 1 is not stress-free: p(1) = −φ'(1) = "
+            f"{p1:.4g} Pa of the stored energy{without} ({state}; |p(1)| > "
+            f"{RELAXED_TOLERANCE:g} × the pressure scale {scale:.4g} Pa); shift the energy so "
+            f"that φ'(1) = 0, or start from initial.state = \"maxwell\"")

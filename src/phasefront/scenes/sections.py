@@ -74,9 +74,10 @@ class Material:
     friction_dissipation: bool = key(True, "treat the energy's friction term φ_f = p_f (1 − λ) as "
                                      "rate-independent dissipation acting only in compaction",
                                      check=boolean)
-    shear_modulus: float = key(1e3, "isochoric shear modulus G (2D); above ~11 kPa it makes the "
-                               "default energy's uniaxial response convex (no transformation)",
-                               "Pa", non_negative)
+    shear_modulus: float = key(1e3, "isochoric shear modulus G (2D; φ stays the uniaxial-strain "
+                               "energy for any G); above ~3.4 kPa (plane, 2.4 kPa die) the "
+                               "default energy's volumetric part φ − W_s^uni is nonconvex "
+                               "outside the transformation (a warning)", "Pa", non_negative)
 
 
 @dataclass(frozen=True)
