@@ -1,7 +1,7 @@
 """The fused (numba) element loop equals the numpy reference path of the 2D assembly.
 
-Checked: residual, CSR tangent data and the plate friction power at a deformed state with the
-plate friction, side-wall friction, the frictional resistance (both sides of its window),
+Checked: residual, CSR tangent data and the plate friction power at deformed states (in
+compaction and in tension) with the plate friction, side-wall friction, the frictional resistance (both sides of its window),
 heterogeneity and shear on, for the plane cell and the axisymmetric die. Tolerance 1e-12
 relative to the largest entry: both paths sum the same products in different orders.
 """
@@ -37,7 +37,10 @@ def _scene(kind: str) -> Scene:
 
 @pytest.mark.parametrize("kind", ["cell", "die"])
 @pytest.mark.parametrize("tangent", [True, False])
-def test_fused_equals_numpy(kind: str, tangent: bool) -> None:
+@pytest.mark.parametrize("strain", [-0.08, 0.003])
+def test_fused_equals_numpy(kind: str, tangent: bool, strain: float) -> None:
+    """Compaction into the spinodal range (−8 %) and slight tension (+0.3 %: the compressive
+    parts ⟨τ⟩, ⟨N⟩ of the friction in their rounded zone)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # coarse mesh: under-resolved interface
         ref = PlaneModel(_scene(kind), assembly="numpy")
@@ -46,7 +49,7 @@ def test_fused_equals_numpy(kind: str, tangent: bool) -> None:
     rng = np.random.default_rng(0)
     X = ref.mesh.points
     u = st["u"].copy()
-    u[:, 1] = -0.08 * X[:, 1]  # into the spinodal range and beyond
+    u[:, 1] = strain * X[:, 1]
     u += 1e-4 * rng.standard_normal(u.shape)
     u[ref.mesh.axis, 0] = 0.0
     u_n = st["u"] + 2e-5 * rng.standard_normal(u.shape)
@@ -65,4 +68,7 @@ def test_fused_equals_numpy(kind: str, tangent: bool) -> None:
     for key in ("plate_power", "wall_power"):
         assert (key in a1) == (key in a0)
         if key in a0:
-            assert a1[key] == pytest.approx(a0[key], rel=1e-12, abs=1e-300)
+            # Σ force × velocity over the nodes, each force to 1e-12 of the largest residual
+            # entry (in tension the powers are ~1e-8 of that bound: compare against it)
+            bound = 1e-12 * np.abs(r0).max() * np.abs(u - st["u"]).max() / 0.05 * len(u)
+            assert a1[key] == pytest.approx(a0[key], rel=1e-12, abs=bound)
