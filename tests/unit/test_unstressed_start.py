@@ -61,3 +61,12 @@ def test_validate_warns(tmp_path, capsys) -> None:  # type: ignore[no-untyped-de
     assert main(["validate", "--brief", str(path)]) == 0
     err = capsys.readouterr().err
     assert "warning: material.energy: the relaxed start" in err and "-760 Pa" in err
+
+
+def test_validate_warns_about_the_shear_modulus(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """RingBuckling in the cell allows G ≤ 3.4 kPa (plane/phases.py): 5 kPa warns."""
+    path = tmp_path / "s.toml"
+    _scene("cell", energy={"model": "ring_buckling"},
+           material={"energy": {"model": "ring_buckling"}, "shear_modulus": 5e3}).to_toml(path)
+    assert main(["validate", "--brief", str(path)]) == 0
+    assert "warning: material.shear_modulus = 5000 Pa" in capsys.readouterr().err

@@ -50,9 +50,10 @@ def run(args: argparse.Namespace) -> int:
     from ..scenes import validate_physics
 
     validate_physics(scene)  # the checks that need the energy's Maxwell data
-    from ..scenes.physics import missing_nucleation_site, unstressed_start
+    from ..scenes.physics import excessive_shear_modulus, missing_nucleation_site, unstressed_start
 
-    for text in (missing_nucleation_site(scene), unstressed_start(scene)):
+    for text in (missing_nucleation_site(scene), unstressed_start(scene),
+                 excessive_shear_modulus(scene)):
         if text is not None:
             print(f"warning: {text}", file=sys.stderr)
     print(f"OK: {args.scene}")

@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..scenes.physics import pressure_scale, unstressed_start
+from ..scenes.physics import excessive_shear_modulus, pressure_scale, unstressed_start
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from . import fused
@@ -179,16 +179,12 @@ class PlaneModel:
         (:func:`phasefront.scenes.physics.unstressed_start`), when nothing nucleates a front, without capillarity, or when ``h > δ/4`` (physics.md
         §4)."""
         mat = self.scene.material
-        G = float(mat.shear_modulus)
         #: Largest G the volumetric energy allows (Pa) and the stretch that limits it.
         self.shear_limit = critical_shear_modulus(stored, self.axisymmetric, self.maxwell)
-        gc, lam_c = self.shear_limit
-        if G > gc:
-            self._warn(f"material.shear_modulus = {G:.4g} Pa makes the volumetric energy "
-                       f"φ − W_s^uni nonconvex at J = {lam_c:.4g}, outside the transformation "
-                       f"range (φ'' < W_s^uni''): 2D states away from uniaxial strain are "
-                       f"unstable there (isotropic collapse, inverted elements); use G ≤ "
-                       f"{gc:.4g} Pa for this energy")
+        if float(mat.shear_modulus) > self.shear_limit[0]:
+            text = excessive_shear_modulus(self.scene)
+            if text is not None:
+                self._warn(text)
         relaxed = unstressed_start(self.scene)
         if relaxed is not None:
             self._warn(relaxed)

@@ -28,7 +28,8 @@ from ..errors import NoTransformation, SceneError
 from .scene import Scene
 
 __all__ = ["validate_physics", "required_stretch_range", "missing_nucleation_site",
-           "pressure_scale", "relaxed_stress", "unstressed_start", "RELAXED_TOLERANCE"]
+           "pressure_scale", "relaxed_stress", "unstressed_start", "RELAXED_TOLERANCE",
+           "excessive_shear_modulus"]
 
 #: Largest ``|p(1)|`` of a relaxed start, relative to :func:`pressure_scale`, that counts as
 #: stress-free (:func:`unstressed_start`).
@@ -203,3 +204,25 @@ def unstressed_start(scene: Scene) -> str | None:
             f"{p1:.4g} Pa of the stored energy{without} ({state}; |p(1)| > "
             f"{RELAXED_TOLERANCE:g} × the pressure scale {scale:.4g} Pa); shift the energy so "
             f"that φ'(1) = 0, or start from initial.state = \"maxwell\"")
+
+
+def excessive_shear_modulus(scene: Scene) -> str | None:
+    """A warning text when ``material.shear_modulus`` exceeds the largest G the 2D volumetric
+    energy ``φ_s − W_s^uni`` allows (:func:`phasefront.plane.phases.critical_shear_modulus`),
+    else ``None`` (also for the column, which has no shear term)."""
+    g, mat = scene.geometry, scene.material
+    if g.kind == "column" or mat.shear_modulus == 0.0:
+        return None
+    from ..plane.phases import critical_shear_modulus, maxwell_data
+
+    axisymmetric = g.kind == "die" or (g.kind == "mesh" and g.diameter is not None)
+    energy = mat.energy
+    stored = energy.split_dissipation()[0] if mat.friction_dissipation else energy
+    gc, lam_c = critical_shear_modulus(stored, axisymmetric, maxwell_data(energy))
+    G = float(mat.shear_modulus)
+    if G <= gc:
+        return None
+    return (f"material.shear_modulus = {G:.4g} Pa makes the volumetric energy φ − W_s^uni "
+            f"nonconvex at J = {lam_c:.4g}, outside the transformation range (φ'' < "
+            f"W_s^uni''): 2D states away from uniaxial strain are unstable there (isotropic "
+            f"collapse, inverted elements); use G ≤ {gc:.4g} Pa for this energy")
