@@ -4,9 +4,13 @@
   die with a micromorphic gradient regularisation of ``J``, wall and plate friction, and the
   driver's ``Model`` protocol (:mod:`phasefront.stepping.model`).
 - :mod:`.mesh` (structured meshes, gmsh files), :mod:`.kinematics` (quadrature, ``F``),
-  :mod:`.forms` (constitutive kernels), :mod:`.friction`, :mod:`.front`, :mod:`.phases`
-  (uniaxial Maxwell data), :mod:`.linear_solver`, :mod:`.march` (a minimal adaptive loop for
-  tests and benchmarks).
+  :mod:`.forms` (the pointwise law; φ is the uniaxial-strain energy for any G),
+  :mod:`.friction` (walls and plates, on the compressive part of the normal stress),
+  :mod:`.dofs` (numbering, constraints), :mod:`.assembly` (residual and tangent, numpy or
+  :mod:`.fused` numba), :mod:`.newton` (modified Newton, line search, factor reuse),
+  :mod:`.failure` (why a step failed), :mod:`.outputs` (history rows, frames), :mod:`.front`,
+  :mod:`.phases` (Maxwell data = ``pf.maxwell(φ)``, the shear-modulus limit),
+  :mod:`.linear_solver`, :mod:`.march` (a minimal adaptive loop for tests and benchmarks).
 
 Importing this package does not import meshio.
 """
