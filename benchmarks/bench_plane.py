@@ -18,7 +18,6 @@ import resource
 import time
 
 import numpy as np
-import scipy.sparse as sp
 
 from phasefront.plane import PlaneModel, fused
 from phasefront.plane.linear_solver import Pardiso, SparseLU
@@ -62,8 +61,8 @@ def kernel_costs(n: int, orderings: list[str]) -> None:
     fixed, free, emask = m._constraints("displacement")
     data = data.copy()
     data[emask] = 0.0
-    data[m._diag[fixed]] = 1.0
-    K = sp.csr_matrix((data, m.dofs.indices, m.dofs.indptr), shape=(m.ndof, m.ndof))
+    data[m.dofs.diag[fixed]] = 1.0
+    K = m.dofs.matrix(data)
     rhs = -r
     rhs[fixed] = 0
     out = [f"n={n:4d} dofs={m.ndof:7d} nnz={m.dofs.nnz:9d}", *timing]
