@@ -28,7 +28,8 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
             beta: float, H: float, Ktt: Any, the: Any, cp: float, cells: Any, du_a: Any,
             du_t: Any, eps: float, dt: float, tangent: bool, re: Any, Ke_all: Any,
             Ke: Any, cof: Any, HJ: Any, P: Any, A: Any, BA: Any, v: Any, dtau: Any,
-            dtau_du: Any, comp: Any, ncomp: Any, eps_n: float) -> float:
+            dtau_du: Any, comp: Any, ncomp: Any, eps_n: float, plate_q: Any,
+            dtb_th: Any) -> float:
     """One element: ``re[e]``, ``Ke_all[e]`` (with ``tangent``); returns its plate power."""
     nq, nF, nu = B.shape[1], B.shape[2], B.shape[3]
     nn = N.shape[1]
@@ -38,6 +39,15 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
         Ke[:, :] = 0.0
     for a in range(nd):
         re[e, a] = 0.0
+    tau_bar = 0.0
+    wsum = 0.0
+    if cp > 0.0:
+        for q in range(nq):
+            wsum += w[e, q]
+        for b in range(nu):
+            dtau_du[b] = 0.0
+        for b in range(nn):
+            dtb_th[b] = 0.0
     for q in range(nq):
         wq = w[e, q]
         f0, f1, f2, f3 = F[e, q, 0], F[e, q, 1], F[e, q, 2], F[e, q, 3]
@@ -95,7 +105,7 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 for b in range(nn):
                     Ke[a, nu + b] -= H * v[a] * N[q, b]
                     Ke[nu + b, a] -= H * v[a] * N[q, b]
-        if cp > 0.0:
+        if cp > 0.0:  # plate friction, part 1: slips, and the element mean of τ (and ∂τ)
             vx = vy = tx = ty = 0.0
             for a in range(nn):
                 node = cells[e, a]
@@ -104,26 +114,36 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 tx += N[q, a] * du_t[node, 0]
                 ty += N[q, a] * du_t[node, 1]
             qn = np.sqrt(vx * vx + vy * vy + eps * eps)
-            g0, g1 = vx / qn, vy / qn
-            tau_raw = -(P[2] * f2 + P[3] * f3)
-            qt = np.sqrt(tau_raw * tau_raw + eps_n * eps_n)
-            tau = 0.5 * (tau_raw + qt)  # compressive part ⟨τ⟩ (friction.pos)
-            dpos = 0.5 * (1.0 + tau_raw / qt)
-            coef = wq * cp * tau
-            power += coef * (g0 * tx + g1 * ty)
-            for a in range(nn):
-                re[e, a] += coef * g0 * N[q, a]
-                re[e, nn + a] += coef * g1 * N[q, a]
+            plate_q[q, 0] = vx / qn
+            plate_q[q, 1] = vy / qn
+            plate_q[q, 2] = qn
+            plate_q[q, 3] = tx
+            plate_q[q, 4] = ty
+            wb = wq / wsum
+            tau_bar += wb * (-(P[2] * f2 + P[3] * f3))
             if tangent:
                 for i in range(nF):
                     dtau[i] = -(A[2, i] * f2 + A[3, i] * f3)
                 dtau[2] -= P[2]
                 dtau[3] -= P[3]
-                for i in range(nF):
-                    dtau[i] *= dpos
                 for b in range(nu):
-                    dtau_du[b] = bt_dot(B, e, q, b, dtau, comp, ncomp, nn)
-                dtau_dth = H * dpos * (cof[2] * f2 + cof[3] * f3)
+                    dtau_du[b] += wb * bt_dot(B, e, q, b, dtau, comp, ncomp, nn)
+                c_th = wb * H * (cof[2] * f2 + cof[3] * f3)
+                for b in range(nn):
+                    dtb_th[b] += c_th * N[q, b]
+    if cp > 0.0:  # plate friction, part 2: b = −c_p ⟨τ̄_e⟩ g (friction.plate_friction)
+        qt = np.sqrt(tau_bar * tau_bar + eps_n * eps_n)
+        tau = 0.5 * (tau_bar + qt)  # compressive part ⟨τ̄_e⟩ (friction.pos)
+        dpos = 0.5 * (1.0 + tau_bar / qt)
+        for q in range(nq):
+            wq = w[e, q]
+            g0, g1, qn = plate_q[q, 0], plate_q[q, 1], plate_q[q, 2]
+            coef = wq * cp * tau
+            power += coef * (g0 * plate_q[q, 3] + g1 * plate_q[q, 4])
+            for a in range(nn):
+                re[e, a] += coef * g0 * N[q, a]
+                re[e, nn + a] += coef * g1 * N[q, a]
+            if tangent:
                 dg00 = (1.0 - g0 * g0) / qn
                 dg01 = -g0 * g1 / qn
                 dg11 = (1.0 - g1 * g1) / qn
@@ -131,11 +151,11 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                     gc = g0 if ci == 0 else g1
                     for a in range(nn):
                         row = ci * nn + a
-                        wgN = wq * cp * gc * N[q, a]
+                        wgN = wq * cp * gc * N[q, a] * dpos
                         for b in range(nu):
                             Ke[row, b] += wgN * dtau_du[b]
                         for b in range(nn):
-                            Ke[row, nu + b] += wgN * dtau_dth * N[q, b]
+                            Ke[row, nu + b] += wgN * dtb_th[b]
                         for di in range(2):
                             dg = dg00 if ci + di == 0 else (dg11 if ci + di == 2 else dg01)
                             cN = coef * dg / dt * N[q, a]
@@ -177,13 +197,15 @@ def kernel(B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shear: float,
         v = np.zeros(nu)
         dtau = np.zeros(nF)
         dtau_du = np.zeros(nu)
+        plate_q = np.zeros((B.shape[1], 5))
+        dtb_th = np.zeros(nn)
         comp = np.array([[0, 1, 4], [2, 3, -1]])
         ncomp = np.array([3 if nF == 5 else 2, 2])
         power = 0.0
         for e in range(chunk * size, min(ne, (chunk + 1) * size)):
             power += element(e, B, N, w, F, s, k, J, shear, beta, H, Ktt, the, cp, cells,
                              du_a, du_t, eps, dt, tangent, re, Ke_all, Ke, cof, HJ, P, A,
-                             BA, v, dtau, dtau_du, comp, ncomp, eps_n)
+                             BA, v, dtau, dtau_du, comp, ncomp, eps_n, plate_q, dtb_th)
         plate_power += power
     if tangent:  # serial: elements share CSR entries
         for e in range(ne):

@@ -11,9 +11,10 @@
   in tension, and within ``ε_n²/(4σ_n)`` of ``σ_n`` in compression. A state in tension
   (unloading, an energy not stress-free at λ = 1) releases the walls.
 - **Plates** (quasi-2D cell of gap ``t``): a body force per reference area
-  ``b = −c_p ⟨τ⟩ sgn_ε(u̇)``, ``c_p = 2 μ_p K/t`` (1/m), ``τ = J p`` with ``p = −σ_yy`` the axial
-  (Cauchy) pressure, so ``τ = −(P Fᵀ)_yy``; the factor ``J`` is the current plate contact area
-  per reference area (physics.md §3, §9).
+  ``b = −c_p ⟨τ̄_e⟩ sgn_ε(u̇)``, ``c_p = 2 μ_p K/t`` (1/m), ``τ = J p`` with ``p = −σ_yy`` the
+  axial (Cauchy) pressure, so ``τ = −(P Fᵀ)_yy``, averaged over the element (``τ̄_e``, see
+  :func:`plate_friction`); the factor ``J`` is the current plate contact area per reference
+  area (physics.md §3, §9).
 - **Side / die walls**: nodal Coulomb forces. The wall-normal force of a wall node is the
   reaction of its normal constraint, ``N_i = −n_i · r_i`` (``r`` the residual without wall
   friction, ``n`` the outward normal; ``N_i > 0`` compressive); the tangential force is
@@ -68,22 +69,29 @@ def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n
                    P: FloatArray, A: FloatArray, cof: FloatArray, penalty: float, tangent: bool,
                    r_u: FloatArray, Kuu: FloatArray | None, Kut: FloatArray | None,
                    eps_n: float) -> float:
-    """Add the plate friction ``b = −c_p ⟨τ⟩ sgn_ε(u̇)`` (numpy reference path) to the element
+    """Add the plate friction ``b = −c_p ⟨τ̄_e⟩ sgn_ε(u̇)`` (numpy reference path) to the element
     residuals ``r_u (ne, 2nn)`` and, with ``tangent``, its linearisation to ``Kuu``, ``Kut``,
-    in place; returns its power ``Σ_q w c_p τ g·u̇_true`` (W per unit thickness).
+    in place; returns its power ``Σ_q w c_p ⟨τ̄_e⟩ g·u̇_true`` (W per unit thickness).
+
+    ``τ̄_e = Σ_q w_q τ_q / Σ_q w_q`` is the element's mean axial stress: the pointwise ``τ_q``
+    carries the micromorphic penalty ``H_θ (J − θ)``, which oscillates within an element far
+    beyond the mean (±6 kPa about 1–3 kPa in a transforming 10 × 4 paper cell) — its
+    compressive part would not be the stress that presses the plates.
 
     ``geo`` is the :class:`.kinematics.ElementGeometry`, ``Bt`` its ``B`` as
-    ``(ne, nq, 2nn, nF)``; ``u_n`` are the friction anchors (slip ``u − u_n``), ``u_old`` the previous step (the true
-    velocity of the power; ``None``: the anchors); ``P``, ``A``, ``cof`` the stress, tangent and
-    ``∂J/∂F`` at the quadrature points; ``penalty`` ``H_θ`` (``∂P/∂θ = −H_θ cof``); ``eps_n``
-    the regularisation of the compressive part ``⟨τ⟩`` (Pa).
+    ``(ne, nq, 2nn, nF)``; ``u_n`` are the friction anchors (slip ``u − u_n``), ``u_old`` the
+    previous step (the true velocity of the power; ``None``: the anchors); ``P``, ``A``,
+    ``cof`` the stress, tangent and ``∂J/∂F`` at the quadrature points; ``penalty`` ``H_θ``
+    (``∂P/∂θ = −H_θ cof``); ``eps_n`` the regularisation of the compressive part (Pa).
     """
     nn = cells.shape[1]
     w = geo.w
+    wbar = w / w.sum(1, keepdims=True)  # (ne, nq): the element mean's weights
     vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[cells]) / dt
     g, dg = vector_sgn(vq, eps)
-    tau, dpos = pos(-(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3]), eps_n)
-    coef = w * cp * tau
+    tau_q = -(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3])
+    tau, dpos = pos((wbar * tau_q).sum(1), eps_n)  # (ne,)
+    coef = w * cp * tau[:, None]
     r_u[:, :nn] += (coef * g[..., 0]) @ geo.N
     r_u[:, nn:] += (coef * g[..., 1]) @ geo.N
     v_true = vq if u_old is None else np.einsum("qa,eac->eqc", geo.N, (u - u_old)[cells]) / dt
@@ -94,15 +102,16 @@ def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n
         dtau = -(A[..., 2, :] * F[..., 2, None] + A[..., 3, :] * F[..., 3, None])
         dtau[..., 2] -= P[..., 2]
         dtau[..., 3] -= P[..., 3]
-        dtau *= dpos[..., None]  # ∂⟨τ⟩ = ⟨⟩' ∂τ
-        dtau_du = np.einsum("eqbl,eql->eqb", Bt, dtau)  # (ne, nq, 2nn)
-        dtau_dth = H * dpos * (cof[..., 2] * F[..., 2] + cof[..., 3] * F[..., 3])
+        # ∂⟨τ̄⟩ = ⟨⟩'(τ̄) Σ_q w̄_q ∂τ_q
+        dbar_du = dpos[:, None] * np.einsum("eq,eqbl,eql->eb", wbar, Bt, dtau)  # (ne, 2nn)
+        dbar_dth = dpos[:, None] * ((wbar * H * (cof[..., 2] * F[..., 2]
+                                                 + cof[..., 3] * F[..., 3])) @ geo.N)
         NT = geo.N.T[None]  # (1, nn, nq)
         for ci in range(2):
             sl = slice(ci * nn, (ci + 1) * nn)
-            wg = (w * cp * g[..., ci])[:, None, :]
-            Kuu[:, sl, :] += (NT * wg) @ dtau_du
-            Kut[:, sl, :] += (NT * (wg * dtau_dth[:, None, :])) @ geo.N
+            fa = (w * cp * g[..., ci]) @ geo.N  # (ne, nn): Σ_q w c_p g N_a
+            Kuu[:, sl, :] += fa[:, :, None] * dbar_du[:, None, :]
+            Kut[:, sl, :] += fa[:, :, None] * dbar_dth[:, None, :]
             for di in range(2):
                 Kuu[:, sl, di * nn:(di + 1) * nn] += (
                     NT * (coef * dg[..., ci, di] / dt)[:, None, :]) @ geo.N

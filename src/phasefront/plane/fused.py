@@ -11,8 +11,9 @@ hands ``s``, ``k`` to :func:`element_system`, which does the rest in one compile
   + β(β+1)/2 I₁ J^{−β}/J² cof⊗cof − β/2 I₁ J^{−β}/J ∂²J/∂F²]``,
 - ``r_u = Σ_q w Bᵀ P``, ``K_uu = Σ_q w Bᵀ A B``, ``K_uθ = −H_θ Σ_q w (Bᵀ cof) Nᵀ``,
   ``r_θ = K_θθ θ_e − H_θ Σ_q w J N``,
-- the plate friction body force ``b = −c_p ⟨τ⟩ sgn_ε(u̇)``, ``τ = −(P Fᵀ)_yy``, ``⟨τ⟩`` its
-  compressive part, and its linearisation (:mod:`phasefront.plane.friction`),
+- the plate friction body force ``b = −c_p ⟨τ̄_e⟩ sgn_ε(u̇)``, ``τ = −(P Fᵀ)_yy``, ``⟨τ̄_e⟩``
+  the compressive part of its element mean (a second pass over the element's quadrature
+  points), and its linearisation (:mod:`phasefront.plane.friction`),
 
 and adds the element matrices straight into the CSR data. Identical to the numpy path to
 rounding (``tests/unit/test_plane_fused.py``). Measured on the 100 × 100 paper cell (plates,
