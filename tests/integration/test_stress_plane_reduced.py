@@ -8,12 +8,10 @@ names its cause. None may return NaN/inf, raise, or end in a tiny-Δt dead end (
 run) whose reason does not say which term failed. ``make bench`` (``run_all.py``) runs the full
 matrix; ``python benchmarks/bench_stress_plane.py --reduced`` runs this subset by hand.
 
-The cases marked ``xfail`` (:data:`KNOWN`) fail on the code before issue 14 items 1–4 land
-(the lead removes the marks after merging): the uniform cell with G > 0 has its own Maxwell
-data (φ + W_s, item 1); the paper-size cell with plates has its bottom in tension and the plates
-pull, ending in a line-search dead end with no term named (items 2 and 4); the die unloaded into
-tension has wall friction doing negative work (item 2). One is not addressed by those items: a
-confined cell with stick ram and bottom stays uniform without the no-nucleation warning.
+Before issue 14 items 1–4 five of these cases failed (the uniform cell with G > 0 had its own
+Maxwell data; plates and die walls pulled in tension, ending in unnamed line-search dead ends or
+negative wall work; a confined cell with stick faces stayed uniform without the no-nucleation
+warning); they run in CI without marks now.
 """
 
 from __future__ import annotations
@@ -31,24 +29,9 @@ import bench_stress_plane as bench  # noqa: E402
 
 pytestmark = pytest.mark.timeout(600)
 
-#: cases that fail on the code before issue 14 items 1–4, and why
-KNOWN = {
-    "uniform cell G=300": "fixed by issue-14 item 1: today the 2D model's uniaxial energy is "
-                          "φ + G/2 (1 − J)²/J, so its plateau is ~5 % above the column's",
-    "paper cell, tension start, mu=0.2, mu_p=0.1": "fixed by issue-14 items 2/4: plates pull "
-                          "where the bottom is in tension; line-search dead end at Δt ≈ 5e-11 s "
-                          "without the failing term named",
-    "paper cell, stress-free, mu_p=0.1": "fixed by issue-14 items 2/4: plates pull where the "
-                          "bottom is in tension; line-search dead end at Δt ≈ 2e-11 s without "
-                          "the failing term named",
-    "die unload to tension, mu=0.3": "fixed by issue-14 item 2: unloading into tension, the die "
-                          "wall friction pulls (wall dissipation turns negative, −2.4 J/m²; "
-                          "energy residual 2.4e-2)",
-    "both stick, mu=0": "NOT fixed by items 1–4 (for the lead): scenes/physics.py "
-                        "missing_nucleation_site exempts stick faces, but a confined cell with "
-                        "stick ram and bottom stays exactly uniform (λ spread 5e-12) through the "
-                        "spinodal range with no warning",
-}
+#: cases expected to fail, and why (none since issue 14 items 1–4 and the stick-face warning
+#: landed; the mechanism stays for a known failure that is being worked on)
+KNOWN: dict[str, str] = {}
 
 CASES = [pytest.param(c, id=c["name"], marks=[pytest.mark.xfail(strict=False,
                                                                 reason=KNOWN[c["name"]])]

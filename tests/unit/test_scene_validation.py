@@ -237,12 +237,14 @@ def test_run_refuses_non_scenes() -> None:
     ({"geometry": {"kind": "cell", "width": 0.02, "thickness": 0.002},
       "walls": {"plate_friction": 0.1}}, False),
     ({"geometry": {"kind": "cell", "width": 0.02, "thickness": 0.002},
-      "walls": {"ram": "stick"}}, False),
+      "walls": {"ram": "stick"}}, True),  # uniaxial strain meets a stick face exactly
     ({"geometry": {"kind": "die", "diameter": 0.02}}, True),
-    ({"geometry": {"kind": "die", "diameter": 0.02}, "walls": {"bottom": "stick"}}, False),
+    ({"geometry": {"kind": "die", "diameter": 0.02}, "walls": {"bottom": "stick"}}, True),
+    ({"geometry": {"kind": "die", "diameter": 0.02}, "walls": {"friction": 0.1}}, False),
 ])
 def test_a_scene_that_cannot_nucleate_is_told_so(overrides: dict, warns: bool) -> None:
-    """Nothing breaks the uniformity (no friction, heterogeneity, stick face or seed): the run
+    """Nothing breaks the uniformity (no friction, heterogeneity or seed; a stick face does not,
+    see :func:`missing_nucleation_site`): the run
     would compact homogeneously through the spinodal range — the scene is warned, by name."""
     from phasefront.scenes.physics import missing_nucleation_site
 

@@ -133,20 +133,21 @@ def missing_nucleation_site(scene: Scene) -> str | None:
     """A warning text when nothing in the scene breaks its uniformity, else ``None``.
 
     A relaxed start under a displacement-driven ram, without wall or plate friction, without
-    heterogeneity and (2D) with slipping ram and bottom faces stays exactly uniform: it compacts
-    homogeneously, through the spinodal range, and no front forms (round-off is not a
-    nucleation site). Meshes from a file are not judged (their shape may break the symmetry)."""
+    heterogeneity stays exactly uniform: it compacts homogeneously, through the spinodal range,
+    and no front forms (round-off is not a nucleation site). In 2D a stick ram or bottom does
+    not change this: between frictionless side walls the uniaxial-strain state has no lateral
+    displacement, so it meets the stick condition exactly (measured: a 12 × 12 cell with both
+    faces stick stays uniform to a λ spread of 5e-12 through the spinodal range). Meshes from a
+    file are not judged (their shape may break the symmetry)."""
     g, w = scene.geometry, scene.walls
     if g.kind == "mesh" or scene.initial.state != "relaxed" or scene.heterogeneity.amplitude > 0:
         return None
     if scene.ram.mode == "pressure" or w.friction > 0:
         return None
-    if g.kind != "column" and "stick" in (w.ram, w.bottom):  # 2D: corners concentrate stress
-        return None
     if g.kind == "cell" and w.plate_friction > 0:
         return None
-    return ("no nucleation site: without wall friction, heterogeneity, a stick face or an H "
-            "seed the state stays uniform and compacts homogeneously through the spinodal range "
+    return ("no nucleation site: without wall or plate friction, heterogeneity or an H seed "
+            "the state stays uniform and compacts homogeneously through the spinodal range "
             "(no front forms); set heterogeneity.amplitude, walls.friction or "
             "initial.state = \"maxwell\"")
 
