@@ -79,12 +79,19 @@ def solve_frictionless_step(grid: Grid, law: LocalLaw, kappa: float, lam_n: Arra
         # one pass: NaN fails both comparisons, ±inf fails one of them
         return bool(((lam > lo) & (lam < hi)).all() and np.isfinite(z).all())
 
-    def merit(z: Array) -> float:
-        """Incremental potential Π (J/m²); the ram term ``P Σ m λ`` under pressure control, the
-        constraint (kept exactly by every step after the first projection) otherwise."""
+    def merit(z: Array) -> tuple[float, float]:
+        """Incremental potential Π (J/m²) and the sum of its terms' magnitudes (its rounding
+        scale); the ram term ``P Σ m λ`` under pressure control, the constraint (kept exactly
+        by every step after the first projection) otherwise."""
         lam = z[:n]
-        pi = float(np.dot(m, law.potential(lam, lam_n, lam_s, dt, lower))) + kappa * grid.gradient_energy(lam)
-        return pi if displacement else pi + control.value * float(np.dot(m, lam))
+        dens = law.potential(lam, lam_n, lam_s, dt, lower)
+        grad = kappa * grid.gradient_energy(lam)
+        pi = float(np.dot(m, dens)) + grad
+        scale = float(np.dot(m, np.abs(dens))) + grad
+        if displacement:
+            return pi, scale
+        ram = control.value * float(np.dot(m, lam))
+        return pi + ram, scale + abs(ram)
 
     def slope(z: Array, data: tuple[Array, Array, float], dz: Array) -> float:
         R = data[0]

@@ -29,10 +29,12 @@ from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
+from .compiled import use_compiled
 from .frictionless import solve_frictionless_step
 from .grid import Grid
 from .janssen import solve_janssen_step
 from .local import LocalLaw
+from .newton import NewtonResult
 
 __all__ = ["ColumnModel", "wall_friction_coefficient", "interface_width"]
 
@@ -95,6 +97,9 @@ class ColumnModel:
             shift = het.amplitude * random_field(self.grid.X, ell, het.seed)
         self.shift = shift
         self.law = LocalLaw(stored, shift, self.eta, self.p_f, sc.numerics.resistance_stretch)
+        #: the compiled path's energy table (``None``: numpy path; see :mod:`.compiled`)
+        self.table = use_compiled(sc.numerics.kernel, stored)
+        self._kd = self.kappa * self.grid.stiffness_diagonal
         self.slip = sc.numerics.slip(self.p_f > 0.0) * sc.geometry.height
         if self.mx is not None:
             self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
@@ -254,13 +259,11 @@ class ColumnModel:
         lower = self.resistance_lower(lam_n)
         if self.c == 0.0:
             lam_s = state.get("lam_s")
-            res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess_lam,
-                                          state["P"], dt_eff, control, self.p_scale, tol, max_it,
-                                          self.domain, lower)
+            res = self._frictionless(lam_star, lam_s, guess_lam, state["P"], dt_eff, control,
+                                     tol, max_it, lower)
             if not res.converged and guess_lam is not lam_n:
-                res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, lam_n,
-                                              state["P"], dt_eff, control, self.p_scale, tol,
-                                              max_it, self.domain, lower)
+                res = self._frictionless(lam_star, lam_s, lam_n, state["P"], dt_eff, control,
+                                         tol, max_it, lower)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam = res.z[: g.nodes]
@@ -286,6 +289,33 @@ class ColumnModel:
             P, d = float(p[0]), float(u[0])
         new = self._advance(state, t, dt, lam, p, u, d, P)
         return StepOutcome(new, True, res.iterations, "", res.residual)
+
+    def _frictionless(self, lam_star: Array, lam_s: Array | None, guess: Array, P_guess: float,
+                      dt_eff: float, control: Control, tol: float, max_it: int,
+                      lower: Array | float) -> NewtonResult:
+        """One frictionless Newton solve on the selected path (numpy or compiled)."""
+        g = self.grid
+        if self.table is None:
+            return solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess,
+                                           P_guess, dt_eff, control, self.p_scale, tol, max_it,
+                                           self.domain, lower)
+        from .compiled import frictionless_newton
+
+        n, m = g.nodes, g.weights
+        displacement = control.kind == "displacement"
+        z0 = np.empty(n + 1)
+        z0[:n] = guess
+        z0[n] = P_guess if displacement else control.value
+        if displacement:  # project onto the constraint, as the numpy path
+            z0[:n] += (np.dot(m, 1.0 - z0[:n]) - control.value) / np.sum(m)
+        fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
+                       tol, self.domain[0], self.domain[1], control.value])
+        z, code, its, r = frictionless_newton(self.table, z0, m, self._kd, lam_star,
+                                              self.shift, lam_s, lower, fp, displacement,
+                                              max_it)
+        from ._frictionless_kernel import REASONS
+
+        return NewtonResult(z, code == 0, its, r, REASONS[code])
 
     def _advance(self, state: State, t: float, dt: float, lam: Array, p: Array, u: Array,
                  d: float, P: float) -> State:

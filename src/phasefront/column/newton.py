@@ -9,6 +9,10 @@ potential (the incremental potential Π of a frictionless step), ``merit(z)`` an
 of φ); otherwise, or when the direction does not descend, the search is on ``|r|²`` with a
 watchdog. A trial point that is inadmissible (outside the energy's domain, non-finite) or
 fails the Armijo test is halved, down to ``1/2¹⁴``; failure is *reported*, never raised.
+``merit`` may return ``(Π, S)`` with ``S`` the sum of the magnitudes of Π's terms: the search on
+Π is then skipped when the decrease it predicts, ``|Π'·dz|``, is below ``10⁻¹² S`` — there the
+Armijo test compares rounding noise (near convergence, where the full step then passes the
+``|r|²`` test at once instead of being halved 14 times).
 """
 
 from __future__ import annotations
@@ -20,7 +24,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["NewtonResult", "newton"]
+__all__ = ["NewtonResult", "newton", "MERIT_NOISE"]
+
+#: Relative rounding level of the merit below which its Armijo test is not trusted.
+MERIT_NOISE = 1e-12
 
 Array = NDArray[np.float64]
 
@@ -39,7 +46,8 @@ class NewtonResult:
 
 def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
            direction: Callable[[Array, Any], Array], admissible: Callable[[Array], bool],
-           tol: float, max_iter: int, merit: Callable[[Array], float] | None = None,
+           tol: float, max_iter: int,
+           merit: Callable[[Array], float | tuple[float, float]] | None = None,
            slope: Callable[[Array, Any, Array], float] | None = None) -> NewtonResult:
     """Solve ``r(z) = 0`` from ``z0`` (see module docstring)."""
     z = z0
@@ -89,7 +97,12 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
     return NewtonResult(z, res <= tol, max_iter, res, "" if res <= tol else "newton", data)
 
 
-def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], float],
+def _merit(merit: Callable[[Array], Any], z: Array) -> tuple[float, float]:
+    v = merit(z)
+    return (float(v[0]), float(v[1])) if isinstance(v, tuple) else (float(v), 0.0)
+
+
+def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], Any],
                       slope: Callable[[Array, Any, Array], float],
                       evaluate: Callable[[Array], tuple[Array, Any]],
                       admissible: Callable[[Array], bool]) -> tuple[Array, Array, Any] | None:
@@ -98,12 +111,14 @@ def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], f
     s0 = slope(z, data, dz)
     if not (s0 < 0.0):
         return None
-    f0 = merit(z)
+    f0, scale = _merit(merit, z)
+    if -s0 <= MERIT_NOISE * scale:
+        return None
     alpha = 1.0
     while alpha >= 2.0**-14:
         trial = z + alpha * dz
         if admissible(trial):
-            f = merit(trial)
+            f = _merit(merit, trial)[0]
             if np.isfinite(f) and f <= f0 + 1e-4 * alpha * s0:
                 r, data_t = evaluate(trial)
                 if np.all(np.isfinite(r)):

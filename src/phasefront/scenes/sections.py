@@ -162,6 +162,11 @@ class Numerics:
 
     method: str = key("banded", "1D assembly: banded (fast, vectorised) or skfem (reference)",
                       check=one_of("banded", "skfem"))
+    kernel: str = key("auto", "1D column Newton kernels: compiled (numba, compiled on first "
+                      "use and cached), numpy (the reference implementation) or auto (compiled "
+                      "when numba is installed and the energy is built in; a Custom energy, "
+                      "numpy code, runs on the numpy path)",
+                      check=one_of("auto", "compiled", "numpy"))
     scheme: str = key("bdf2", "time integration: bdf2 (variable-step, 2nd order) or euler "
                       "(backward Euler, 1st order)", check=one_of("bdf2", "euler"))
     rtol: float = key(2e-3, "local time-error tolerance on λ per step (in error_norm)",

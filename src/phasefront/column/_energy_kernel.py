@@ -1,0 +1,234 @@
+"""Compiled pointwise terms of the column (numba): the built-in energies and the local law.
+
+Imported only by the compiled column path (:mod:`.compiled`): this module imports numba at the
+top so its functions are cached on disk (``cache=True``). Each function mirrors, operation for
+operation, the numpy reference it is named after, so both paths agree to rounding:
+
+- :func:`energy_point` — ``(φ, φ', φ'')`` of an energy flattened into a term table by
+  :func:`phasefront.column.compiled.energy_table` (``Σ_k a_k φ_k``; kinds below);
+- :func:`rounded_clip_point` — :func:`phasefront.column.local.rounded_clip`;
+- :func:`stress_point` / :func:`potential_point` — :meth:`.local.LocalLaw.stress` and
+  :meth:`~.local.LocalLaw.potential` at one node.
+
+Term kinds and their parameters ``params[k, :]``:
+``0`` RingTangent (E_t, λ_c); ``1`` BucklingRelaxation (W_b, λ_b, w_b); ``2`` FrictionWork
+(p_f); ``3`` Quartic (k, l₁, l₂, m, q); ``4`` TwoParabola (a, b, c, E_L, E_H, s); ``5`` cubic
+spline (Tabulated: first knot index, number of knots into ``knots`` / ``coefs``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numba
+
+__all__ = ["energy_point", "rounded_clip_point", "stress_point", "potential_point",
+           "energy_arrays"]
+
+_B = 0.05  # as phasefront.column.local._B
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _spline_point(x: float, k0: int, nk: int, knots: Any, coefs: Any) -> tuple[float, float, float]:
+    """scipy PPoly evaluation (extrapolating) of φ, φ', φ'' on the knots ``knots[k0:k0+nk]``;
+    ``coefs[k0 + i, 4 d + j]`` is coefficient ``j`` of derivative ``d`` on interval ``i``."""
+    a = knots[k0]
+    b = knots[k0 + nk - 1]
+    if x >= a and x < b:
+        lo = 0
+        hi = nk - 1
+        while hi - lo > 1:  # knots[lo] <= x < knots[hi]
+            mid = (lo + hi) // 2
+            if x >= knots[k0 + mid]:
+                lo = mid
+            else:
+                hi = mid
+        i = lo
+    elif x < a:
+        i = 0
+    else:
+        i = nk - 2
+    s = x - knots[k0 + i]
+    out0 = 0.0
+    out1 = 0.0
+    out2 = 0.0
+    row = k0 + i
+    z = 1.0
+    for kp in range(4):  # Σ c[3 − kp] s^kp, scipy's order of operations
+        out0 = out0 + coefs[row, 3 - kp] * z
+        if kp < 3:
+            z *= s
+    z = 1.0
+    for kp in range(3):
+        out1 = out1 + coefs[row, 4 + 2 - kp] * z
+        if kp < 2:
+            z *= s
+    z = 1.0
+    for kp in range(2):
+        out2 = out2 + coefs[row, 8 + 1 - kp] * z
+        if kp < 1:
+            z *= s
+    return out0, out1, out2
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _term_point(kind: int, params: Any, k: int, x: float, knots: Any,
+                coefs: Any) -> tuple[float, float, float]:
+    p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
+    if kind == 0:  # RingTangent
+        E, lc = p0, p1
+        y = (x - lc) / (1 - lc)
+        if y <= 0.0:
+            return math.nan, math.nan, math.nan
+        return (E * (1 - lc) ** 2 * (y - 1 - math.log(y)), E * (1 - lc) * (1 - 1 / y),
+                E / y**2)
+    if kind == 1:  # BucklingRelaxation
+        W, lb, wb = p0, p1, p2
+        t = math.tanh((lb - x) / wb)
+        return -0.5 * W * (1 + t), 0.5 * W / wb * (1 - t**2), W / wb**2 * t * (1 - t**2)
+    if kind == 2:  # FrictionWork
+        return p0 * (1 - x), -p0 + 0.0 * x, 0.0 * p0 + 0.0 * x
+    if kind == 3:  # Quartic
+        kq, l1, l2, m, q = p0, p1, p2, params[k, 3], params[k, 4]
+        x1 = x - l1
+        x2 = x - l2
+        return (kq * x1**2 * x2**2 + m * x + q, 2 * kq * x1 * x2 * (x1 + x2) + m,
+                2 * kq * (x1**2 + 4 * x1 * x2 + x2**2))
+    if kind == 4:  # TwoParabola
+        a, b, c, EL, EH, s = p0, p1, p2, params[k, 3], params[k, 4], params[k, 5]
+        f1 = 0.5 * EL * (x - a) ** 2
+        f2 = 0.5 * EH * (x - b) ** 2 + c
+        g1 = EL * (x - a)
+        g2 = EH * (x - b)
+        d = f1 - f2
+        r = math.sqrt(d**2 + s**2)
+        w = 0.5 * (1.0 - (d / r if r > 0 else 0.0))
+        phi = 0.5 * (f1 + f2) - 0.5 * r
+        dw = (-0.5 * s**2 / (r if r > 0 else 1.0) ** 3 if s > 0 else 0.0) * (g1 - g2)
+        return phi, w * g1 + (1 - w) * g2, w * EL + (1 - w) * EH + dw * (g1 - g2)
+    # 5: spline
+    return _spline_point(x, int(p0), int(p1), knots, coefs)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def energy_point(x: float, kinds: Any, params: Any, factors: Any, knots: Any,
+                 coefs: Any) -> tuple[float, float, float]:
+    """``(φ, φ', φ'')`` at stretch ``x`` of the energy ``Σ_k factors[k] φ_k``."""
+    phi, d1, d2 = _term_point(kinds[0], params, 0, x, knots, coefs)
+    f = factors[0]
+    if f != 1.0:
+        phi, d1, d2 = f * phi, f * d1, f * d2
+    for k in range(1, kinds.shape[0]):
+        a, b, c = _term_point(kinds[k], params, k, x, knots, coefs)
+        f = factors[k]
+        if f != 1.0:
+            a, b, c = f * a, f * b, f * c
+        phi = phi + a
+        d1 = d1 + b
+        d2 = d2 + c
+    return phi, d1, d2
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _term_arrays(kind: int, params: Any, k: int, f: float, lam: Any, n: int, knots: Any,
+                 coefs: Any, phi: Any, d1: Any, d2: Any, first: bool) -> None:
+    """Add ``f φ_k`` (and derivatives) over ``lam[:n]``; the kind is tested once, so each loop
+    is tight."""
+    p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
+    for i in range(n):
+        x = lam[i]
+        if kind == 3:
+            x1 = x - p1
+            x2 = x - p2
+            a = p0 * x1**2 * x2**2 + params[k, 3] * x + params[k, 4]
+            b = 2 * p0 * x1 * x2 * (x1 + x2) + params[k, 3]
+            c = 2 * p0 * (x1**2 + 4 * x1 * x2 + x2**2)
+        elif kind == 0:
+            y = (x - p1) / (1 - p1)
+            if y > 0.0:
+                a = p0 * (1 - p1) ** 2 * (y - 1 - math.log(y))
+                b = p0 * (1 - p1) * (1 - 1 / y)
+                c = p0 / y**2
+            else:
+                a = b = c = math.nan
+        elif kind == 1:
+            t = math.tanh((p1 - x) / p2)
+            a = -0.5 * p0 * (1 + t)
+            b = 0.5 * p0 / p2 * (1 - t**2)
+            c = p0 / p2**2 * t * (1 - t**2)
+        else:
+            a, b, c = _term_point(kind, params, k, x, knots, coefs)
+        if f != 1.0:
+            a, b, c = f * a, f * b, f * c
+        if first:
+            phi[i] = a
+            d1[i] = b
+            d2[i] = c
+        else:
+            phi[i] = phi[i] + a
+            d1[i] = d1[i] + b
+            d2[i] = d2[i] + c
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def energy_arrays(lam: Any, n: int, kinds: Any, params: Any, factors: Any, knots: Any,
+                  coefs: Any, phi: Any, d1: Any, d2: Any) -> None:
+    """``φ, φ', φ''`` over ``lam[:n]`` into ``phi``, ``d1``, ``d2``, term by term (the numpy
+    reference's order of summation)."""
+    for k in range(kinds.shape[0]):
+        _term_arrays(kinds[k], params, k, factors[k], lam, n, knots, coefs, phi, d1, d2, k == 0)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def rounded_clip_point(x: float) -> tuple[float, float, float]:
+    """``(Γ, g, g')`` of :func:`phasefront.column.local.rounded_clip` at one point."""
+    b = _B
+    G_lo = 2.0 * b * b / 3.0
+    G_mid = G_lo + 0.5 * ((1.0 - b) ** 2 - b * b)
+    G_hi = G_mid + 2.0 * b - 2.0 * b * b / 3.0
+    if x >= 1.0 + b:
+        return G_hi + (x - (1.0 + b)), 1.0, 0.0
+    if x > -b and x < b:
+        return (x + b) ** 3 / (12 * b), (x + b) ** 2 / (4 * b), (x + b) / (2 * b)
+    if x >= b and x <= 1.0 - b:
+        return G_lo + 0.5 * (x**2 - b * b), x, 1.0
+    if x > 1.0 - b and x < 1.0 + b:
+        r = 1.0 + b - x
+        return (G_mid + (x - (1.0 - b)) - ((2 * b) ** 3 - r**3) / (12 * b),
+                1.0 - r**2 / (4 * b), r / (2 * b))
+    return 0.0, 0.0, 0.0
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def clip_between_point(x: float, b: float) -> tuple[float, float, float]:
+    """:func:`phasefront.column.local.clip_between` at one point."""
+    span = 1.0 - b
+    G, g, dg = rounded_clip_point((x - b) / span)
+    return span * span * G + b * x, b + span * g, dg
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def stress_point(x: float, phi: float, d1: float, d2: float, x_n: float, shift: float,
+                 lam_s: float, lower: float, eta: float, dt: float, p_f: float, w: float,
+                 has_shift: bool, has_res: bool) -> tuple[float, float, float]:
+    """``(π, σ, dσ/dλ)`` at one node (:meth:`.local.LocalLaw.potential` and ``stress``) from
+    the energy's ``φ, φ', φ''`` there."""
+    s = d1 + eta * (x - x_n) / dt
+    ds = d2 + eta / dt
+    pi = phi + 0.5 * eta / dt * (x - x_n) ** 2
+    if has_shift:
+        s = s - shift
+        pi = pi - shift * (x - 1.0)
+    if has_res:
+        G, g, dg = clip_between_point((lam_s - x) / w, lower)
+        s = s - p_f * g
+        ds = ds + (p_f / w) * dg
+        pi = pi + p_f * w * G
+    return pi, s, ds
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def resistance_point(x: float, lam_s: float, lower: float, p_f: float, w: float) -> float:
+    """Mobilised resistance ``r = p_f g_b(x)`` (:meth:`.local.LocalLaw.resistance`)."""
+    return p_f * clip_between_point((lam_s - x) / w, lower)[1]

@@ -1,0 +1,306 @@
+"""Compiled Newton solve of one frictionless column step (numba), the twin of
+:func:`phasefront.column.frictionless.solve_frictionless_step` with :func:`.newton.newton`.
+
+Same unknowns ``z = [λ_0 … λ_N, P]``, residual scaling, bordered tridiagonal direction
+(``A x₁ = −R``, ``A x₂ = m``, ``δP = (mᵀx₁ − G)/(mᵀx₂)``, LAPACK ``gtsv``'s partial-pivoting
+elimination), Armijo search on the incremental potential Π with the ``|r|²`` search and its
+watchdog as fallback, and the same convergence test and failure reasons. One pass over the
+nodes evaluates π, σ and σ' together (the energy's transcendental functions once per point).
+Imported only by :mod:`.compiled`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numba
+import numpy as np
+
+from ._energy_kernel import energy_arrays, stress_point
+from .newton import MERIT_NOISE
+
+__all__ = ["frictionless_newton", "gtsv2"]
+
+#: failure reasons, by code (0 = converged)
+REASONS = ("", "domain", "nan", "singular", "line_search", "newton")
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def gtsv2(dl: Any, d: Any, du: Any, b1: Any, b2: Any) -> bool:
+    """Solve the tridiagonal system for two right-hand sides in place (LAPACK dgtsv: Gaussian
+    elimination with partial pivoting); ``dl``, ``d``, ``du`` are overwritten. False if
+    singular."""
+    n = d.shape[0]
+    for i in range(n - 1):
+        if abs(d[i]) >= abs(dl[i]):
+            if d[i] == 0.0:
+                return False
+            fact = dl[i] / d[i]
+            d[i + 1] = d[i + 1] - fact * du[i]
+            b1[i + 1] = b1[i + 1] - fact * b1[i]
+            b2[i + 1] = b2[i + 1] - fact * b2[i]
+            dl[i] = 0.0
+        else:
+            fact = d[i] / dl[i]
+            d[i] = dl[i]
+            temp = d[i + 1]
+            d[i + 1] = du[i] - fact * temp
+            if i < n - 2:
+                dl[i] = du[i + 1]
+                du[i + 1] = -fact * dl[i]
+            else:
+                dl[i] = 0.0
+            du[i] = temp
+            t1 = b1[i]
+            b1[i] = b1[i + 1]
+            b1[i + 1] = t1 - fact * b1[i + 1]
+            t2 = b2[i]
+            b2[i] = b2[i + 1]
+            b2[i + 1] = t2 - fact * b2[i + 1]
+    if d[n - 1] == 0.0:
+        return False
+    b1[n - 1] = b1[n - 1] / d[n - 1]
+    b2[n - 1] = b2[n - 1] / d[n - 1]
+    if n > 1:
+        b1[n - 2] = (b1[n - 2] - du[n - 2] * b1[n - 1]) / d[n - 2]
+        b2[n - 2] = (b2[n - 2] - du[n - 2] * b2[n - 1]) / d[n - 2]
+    for i in range(n - 3, -1, -1):
+        b1[i] = (b1[i] - du[i] * b1[i + 1] - dl[i] * b1[i + 2]) / d[i]
+        b2[i] = (b2[i] - du[i] * b2[i + 1] - dl[i] * b2[i + 2]) / d[i]
+    return True
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _add(s: float, c: float, x: float) -> tuple[float, float]:
+    """Neumaier's compensated summation step: ``s + c`` is the running sum."""
+    t = s + x
+    if abs(s) >= abs(x):
+        c += (s - t) + x
+    else:
+        c += (x - t) + s
+    return t, c
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any, lower: Any,
+              fp: Any, disp: bool, has_shift: bool, has_res: bool, kinds: Any, params: Any,
+              factors: Any, knots: Any, coefs: Any, r: Any, R: Any, diag: Any, e0: Any,
+              e1: Any, e2: Any) -> tuple:
+    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal; returns ``(merit, G, |r|², max|r|,
+    finite, merit scale)``. The sums that cancel (Π, ``G``) are compensated (Neumaier)."""
+    h, kappa, eta, dt, p_f, w, p_scale = fp[0], fp[1], fp[2], fp[3], fp[4], fp[5], fp[6]
+    cval = fp[10]
+    P = z[n] if disp else cval
+    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    pi_sum = 0.0
+    pi_c = 0.0
+    pi_abs = 0.0
+    G = 0.0
+    G_c = 0.0
+    grad = 0.0
+    mlam = 0.0
+    ff = 0.0
+    rmax = 0.0
+    for i in range(n):
+        x = z[i]
+        pi, s, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
+                                 lower[i], eta, dt, p_f, w, has_shift, has_res)
+        lap = 0.0
+        if i < n - 1:
+            di = (z[i + 1] - x) / h
+            lap = -di
+            grad += (z[i + 1] - x) ** 2
+        if i > 0:
+            lap = lap + (x - z[i - 1]) / h
+        Ri = m[i] * (s + P) + kappa * lap
+        R[i] = Ri
+        ri = Ri / (m[i] * p_scale)
+        r[i] = ri
+        diag[i] = m[i] * ds + kd[i]
+        pi_sum, pi_c = _add(pi_sum, pi_c, m[i] * pi)
+        pi_abs += m[i] * abs(pi)
+        G, G_c = _add(G, G_c, m[i] * (1.0 - x))
+        mlam += m[i] * x
+        ff += ri * ri
+        a = abs(ri)
+        if not a <= rmax:  # also catches NaN
+            rmax = a
+    gradE = kappa * (0.5 * grad / h)
+    merit = (pi_sum + pi_c) + gradE
+    scale = pi_abs + gradE
+    if disp:
+        G = (G - cval) + G_c
+        r[n] = G / h
+    else:
+        G = 0.0
+        r[n] = 0.0
+        merit = merit + cval * mlam
+        scale = scale + abs(cval * mlam)
+    ff += r[n] * r[n]
+    a = abs(r[n])
+    if not a <= rmax:
+        rmax = a
+    finite = math.isfinite(ff) and math.isfinite(merit)
+    return merit, G, ff, rmax, finite, scale
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _direction(n: int, m: Any, off: float, R: Any, diag: Any, G: float, disp: bool, dl: Any,
+               dd: Any, du: Any, x1: Any, x2: Any, dz: Any) -> bool:
+    """Newton step ``dz`` of the bordered tridiagonal system; False if singular/non-finite."""
+    for i in range(n):
+        dd[i] = diag[i]
+        x1[i] = -R[i]
+        x2[i] = m[i]
+    for i in range(n - 1):
+        dl[i] = off
+        du[i] = off
+    if not gtsv2(dl, dd, du, x1, x2):
+        return False
+    if disp:
+        a = 0.0
+        ac = 0.0
+        b = 0.0
+        for i in range(n):
+            a, ac = _add(a, ac, m[i] * x1[i])
+            b += m[i] * x2[i]
+        dP = ((a - G) + ac) / b
+        for i in range(n):
+            dz[i] = x1[i] - dP * x2[i]
+        dz[n] = dP
+    else:
+        for i in range(n):
+            dz[i] = x1[i]
+        dz[n] = 0.0
+    for i in range(n + 1):
+        if not math.isfinite(dz[i]):
+            return False
+    return True
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _admissible(z: Any, n: int, lo: float, hi: float) -> bool:
+    for i in range(n):
+        if not (z[i] > lo and z[i] < hi):
+            return False
+    return math.isfinite(z[n])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any,
+                        lower: Any, fp: Any, disp: bool, has_shift: bool, has_res: bool,
+                        max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any,
+                        coefs: Any) -> tuple[int, int, float]:
+    """Newton solve from ``z0``, the last iterate written to ``out``; ``fp = [h, κ, η, Δt, p_f,
+    w, p_scale, tol, λ_lo, λ_hi, control value]``. Returns ``(reason code, iterations,
+    max|r|)``, code 0 when converged (see :data:`REASONS`)."""
+    n = z0.shape[0] - 1
+    z = z0.copy()
+    h, kappa, tol, lo, hi = fp[0], fp[1], fp[7], fp[8], fp[9]
+    off = -kappa / h
+    r = np.empty(n + 1)
+    R = np.empty(n)
+    diag = np.empty(n)
+    rt = np.empty(n + 1)
+    Rt = np.empty(n)
+    diagt = np.empty(n)
+    r2 = np.empty(n + 1)
+    R2 = np.empty(n)
+    diag2 = np.empty(n)
+    dz = np.empty(n + 1)
+    dz2 = np.empty(n + 1)
+    trial = np.empty(n + 1)
+    trial2 = np.empty(n + 1)
+    dl = np.empty(max(n - 1, 1))
+    du = np.empty(max(n - 1, 1))
+    dd = np.empty(n)
+    x1 = np.empty(n)
+    x2 = np.empty(n)
+    e0 = np.empty(n)
+    e1 = np.empty(n)
+    e2 = np.empty(n)
+    if not _admissible(z, n, lo, hi):
+        out[:] = z
+        return 1, 0, math.inf
+    merit, G, f, rmax, fin, scale = _evaluate(z, n, m, kd, lam_n, shift, lam_s, lower, fp, disp,
+                                       has_shift, has_res, kinds, params, factors, knots,
+                                       coefs, r, R, diag, e0, e1, e2)
+    if not fin:
+        out[:] = z
+        return 2, 0, math.inf
+    for it in range(1, max_iter + 1):
+        if rmax <= tol:
+            out[:] = z
+            return 0, it - 1, rmax
+        if not _direction(n, m, off, R, diag, G, disp, dl, dd, du, x1, x2, dz):
+            out[:] = z
+            return 3, it, rmax
+        # Armijo search on the potential Π (slope RᵀΔλ − P mᵀΔλ under displacement control)
+        s0 = 0.0
+        mdz = 0.0
+        for i in range(n):
+            s0 += R[i] * dz[i]
+            mdz += m[i] * dz[i]
+        if disp:
+            s0 = s0 - z[n] * mdz
+        found = False
+        if s0 < 0.0 and -s0 > MERIT_NOISE * scale:  # as newton._potential_search
+            alpha = 1.0
+            while alpha >= 2.0**-14:
+                for i in range(n + 1):
+                    trial[i] = z[i] + alpha * dz[i]
+                if _admissible(trial, n, lo, hi):
+                    mt, Gt, ft, rmt, fint, sct = _evaluate(trial, n, m, kd, lam_n, shift, lam_s,
+                                                      lower, fp, disp, has_shift, has_res,
+                                                      kinds, params, factors, knots, coefs,
+                                                      rt, Rt, diagt, e0, e1, e2)
+                    if math.isfinite(mt) and mt <= merit + 1e-4 * alpha * s0 and fint:
+                        found = True
+                        break
+                alpha *= 0.5
+        if not found:
+            alpha = 1.0
+            while True:
+                ok = False
+                for i in range(n + 1):
+                    trial[i] = z[i] + alpha * dz[i]
+                if _admissible(trial, n, lo, hi):
+                    mt, Gt, ft, rmt, fint, sct = _evaluate(trial, n, m, kd, lam_n, shift, lam_s,
+                                                      lower, fp, disp, has_shift, has_res,
+                                                      kinds, params, factors, knots, coefs,
+                                                      rt, Rt, diagt, e0, e1, e2)
+                    if math.isfinite(ft):
+                        if ft <= (1.0 - 1e-4 * alpha) * f:
+                            ok = True
+                        elif alpha == 1.0:
+                            # watchdog: accept a full step if one more full step lowers |r|
+                            if _direction(n, m, off, Rt, diagt, Gt, disp, dl, dd, du, x1, x2,
+                                          dz2):
+                                for i in range(n + 1):
+                                    trial2[i] = trial[i] + dz2[i]
+                                if _admissible(trial2, n, lo, hi):
+                                    m2, G2, f2, rm2, fin2, sc2 = _evaluate(
+                                        trial2, n, m, kd, lam_n, shift, lam_s, lower, fp, disp,
+                                        has_shift, has_res, kinds, params, factors, knots,
+                                        coefs, r2, R2, diag2, e0, e1, e2)
+                                    if math.isfinite(f2) and f2 <= (1.0 - 1e-4) * f:
+                                        trial, trial2 = trial2, trial
+                                        rt, r2 = r2, rt
+                                        Rt, R2 = R2, Rt
+                                        diagt, diag2 = diag2, diagt
+                                        mt, Gt, ft, rmt, sct = m2, G2, f2, rm2, sc2
+                                        ok = True
+                if ok:
+                    break
+                alpha *= 0.5
+                if alpha < 2.0**-14:
+                    out[:] = z
+                    return 4, it, rmax
+        z, trial = trial, z
+        r, rt = rt, r
+        R, Rt = Rt, R
+        diag, diagt = diagt, diag
+        merit, G, f, rmax, scale = mt, Gt, ft, rmt, sct
+    out[:] = z
+    return (0 if rmax <= tol else 5), max_iter, rmax
