@@ -11,7 +11,11 @@ Unknowns at every node: stretch ``λ_i``, pressure ``p_i`` and displacement ``u_
   node (an internal variable, ``u_w ← u − s q`` after the step) and ``s`` a small slip
   distance; full Coulomb friction ``|q| = 1`` once a point has slid by ``s``, static friction
   ``|q| < 1`` at rest, exact as ``s → 0``. Unlike a velocity regularisation its stiffness does
-  not grow as ``Δt → 0``;
+  not grow as ``Δt → 0``. Walls push, never pull: the normal wall pressure is ``K p`` only while
+  the aggregate is compressed, so the friction takes the compressive part ``p⁺`` of ``p``
+  (:func:`compressive`: 0 for ``p ≤ 0``, ``p`` for ``p ≥ ε``, a C¹ cubic between, with
+  ``ε = 10⁻³ p_scale`` of the scene's pressure scale), ``g = λ p⁺ q``; a column in tension
+  has no wall friction;
 - kinematics on each element: ``u_{i+1} − u_i = h ((λ_i + λ_{i+1})/2 − 1)``;
 - ``u_N = 0`` (bottom) and ``u_0 = d`` (displacement control) or ``p_0 = P`` (pressure).
 
@@ -31,10 +35,28 @@ from .grid import Grid
 from .local import LocalLaw, rounded_clip
 from .newton import NewtonResult, newton
 
-__all__ = ["solve_janssen_step", "wall_sign"]
+__all__ = ["solve_janssen_step", "wall_sign", "compressive", "wall_friction", "PUSH_SCALE"]
 
 Array = NDArray[np.float64]
 LOWER, UPPER = 4, 3
+#: ``ε / p_scale`` of :func:`compressive`
+PUSH_SCALE = 1e-3
+
+
+def compressive(p: Array, eps: float) -> tuple[Array, Array]:
+    """``(p⁺, dp⁺/dp)``: the compressive part of ``p`` (Pa), C¹: ``0`` for ``p ≤ 0``, ``p`` for
+    ``p ≥ ε``, ``p² (2ε − p)/ε²`` between (monotone, ``≤ p``)."""
+    t = np.clip(p / eps, 0.0, 1.0)
+    inside = t < 1.0
+    pp = np.where(inside, p * t * (2.0 - t), p)
+    dpp = np.where(inside, t * (4.0 - 3.0 * t), 1.0)
+    return pp, dpp
+
+
+def wall_friction(lam: Array, p: Array, q: Array, eps: float) -> Array:
+    """``g = λ p⁺ q``: the wall friction per unit ``c`` (Pa), ``dp/dX = −c g``; zero where the
+    column is in tension (``p ≤ 0``)."""
+    return lam * compressive(p, eps)[0] * q
 
 
 def wall_sign(u: Array, u_w: Array, slip: float) -> tuple[Array, Array]:
@@ -66,6 +88,7 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: 
     rE2 = 3 * np.arange(N) + 2     # rows of equilibrium on element i
     rE3 = 3 * np.arange(N) + 3     # rows of kinematics on element i
     ch2 = 0.5 * c * h
+    eps = PUSH_SCALE * p_scale
     # Row scaling: stress rows by m p_scale, equilibrium by p_scale, lengths by h.
     scale = np.empty(size)
     scale[0] = h if displacement else p_scale
@@ -81,17 +104,18 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: 
         lam, p, u = unpack(z)
         s, ds = law.stress(lam, lam_n, lam_s, dt, lower)
         sg, dsg = wall_sign(u, u_w, slip)
-        g = lam * p * sg
+        pp, dpp = compressive(p, eps)
+        g = lam * pp * sg
         F = np.empty(size)
         F[0] = (u[0] - control.value) if displacement else (p[0] - control.value)
         F[rE1] = m * (s + p) + kappa * grid.laplacian(lam)
         F[rE2] = p[1:] - p[:-1] + ch2 * (g[:-1] + g[1:])
         F[rE3] = u[1:] - u[:-1] - 0.5 * h * (lam[:-1] + lam[1:]) + h
         F[-1] = u[-1]
-        return F / scale, (F, ds, sg, dsg)
+        return F / scale, (F, ds, sg, dsg, pp, dpp)
 
     def direction(z: Array, data: tuple) -> Array:
-        F, ds, sg, dsg = data
+        F, ds, sg, dsg, pp, dpp = data
         lam, p, u = unpack(z)
         ab = np.zeros((LOWER + UPPER + 1, size))
 
@@ -109,12 +133,12 @@ def solve_janssen_step(grid: Grid, law: LocalLaw, kappa: float, c: float, slip: 
         put(rE1[1:], iL[:-1], -kappa / h)
         # equilibrium rows (element i joins nodes i, i+1)
         a, b = slice(0, N), slice(1, n)
-        put(rE2, iP[a], -1.0 + ch2 * lam[a] * sg[a])
-        put(rE2, iP[b], 1.0 + ch2 * lam[b] * sg[b])
-        put(rE2, iL[a], ch2 * p[a] * sg[a])
-        put(rE2, iL[b], ch2 * p[b] * sg[b])
-        put(rE2, iU[a], ch2 * lam[a] * p[a] * dsg[a])
-        put(rE2, iU[b], ch2 * lam[b] * p[b] * dsg[b])
+        put(rE2, iP[a], -1.0 + ch2 * lam[a] * dpp[a] * sg[a])
+        put(rE2, iP[b], 1.0 + ch2 * lam[b] * dpp[b] * sg[b])
+        put(rE2, iL[a], ch2 * pp[a] * sg[a])
+        put(rE2, iL[b], ch2 * pp[b] * sg[b])
+        put(rE2, iU[a], ch2 * lam[a] * pp[a] * dsg[a])
+        put(rE2, iU[b], ch2 * lam[b] * pp[b] * dsg[b])
         # kinematic rows
         put(rE3, iU[b], 1.0)
         put(rE3, iU[a], -1.0)

@@ -277,12 +277,10 @@ class ColumnModel:
                      "u": d_guess + g.cumulative(guess_lam - 1.0)}
             hist = {"lam": lam_star, "u_w": state["u_w"], "lam_s": state.get("lam_s"),
                     "lower": lower}
-            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
-                                     dt_eff, control, self.p_scale, tol, max_it, self.domain)
+            res = self._janssen(hist, guess, dt_eff, control, tol, max_it)
             if not res.converged and guess_lam is not lam_n:
                 guess = {"lam": lam_n, "p": state["p"], "u": state["u"]}
-                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
-                                         dt_eff, control, self.p_scale, tol, max_it, self.domain)
+                res = self._janssen(hist, guess, dt_eff, control, tol, max_it)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
@@ -317,9 +315,33 @@ class ColumnModel:
 
         return NewtonResult(z, code == 0, its, r, REASONS[code])
 
+    def _janssen(self, hist: dict, guess: dict, dt_eff: float, control: Control, tol: float,
+                 max_it: int) -> NewtonResult:
+        """One Newton solve with wall friction on the selected path (numpy or compiled)."""
+        g = self.grid
+        if self.table is None:
+            return solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
+                                      dt_eff, control, self.p_scale, tol, max_it, self.domain)
+        from ._frictionless_kernel import REASONS
+        from .compiled import janssen_newton
+        from .janssen import PUSH_SCALE
+
+        n = g.nodes
+        z0 = np.empty(3 * n)
+        z0[0::3], z0[1::3], z0[2::3] = guess["lam"], guess["p"], guess["u"]
+        fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
+                       tol, self.domain[0], self.domain[1], control.value, self.c, self.slip,
+                       PUSH_SCALE * self.p_scale])
+        z, code, its, r = janssen_newton(self.table, z0, g.weights, self._kd, hist["lam"],
+                                         self.shift, hist["lam_s"], hist["lower"], hist["u_w"],
+                                         fp, control.kind == "displacement", max_it)
+        return NewtonResult(z, code == 0, its, r, REASONS[code])
+
     def _advance(self, state: State, t: float, dt: float, lam: Array, p: Array, u: Array,
                  d: float, P: float) -> State:
-        """New state with the energy-budget accumulators updated over the step."""
+        """New state with the energy-budget accumulators updated over the step (the ram work
+        ``∫ P dd`` by the trapezoidal rule, second order in Δt; the dissipations from the
+        step's end values)."""
         g = self.grid
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
@@ -329,14 +351,15 @@ class ColumnModel:
         resist = g.integral(self.law.resistance(lam, lam_s, lower) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
-            from .janssen import wall_sign
+            from .janssen import PUSH_SCALE, wall_friction, wall_sign
 
             q, _ = wall_sign(u, state["u_w"], self.slip)
-            wall = g.integral(self.c * lam * p * q * (u - state["u"]))
+            f = wall_friction(lam, p, q, PUSH_SCALE * self.p_scale)
+            wall = g.integral(self.c * f * (u - state["u"]))
         new: State = {
             "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
             "lam_prev": lam_n, "u_prev": state["u"],
-            "ram_work": state["ram_work"] + P * (d - state["d"]),
+            "ram_work": state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"]),
             "viscous_dissipation": state["viscous_dissipation"] + visc,
             "wall_dissipation": state["wall_dissipation"] + wall,
             "resistance_dissipation": state["resistance_dissipation"] + resist,

@@ -1,0 +1,169 @@
+"""The column's compiled path (numba) against the numpy reference, its selection, and the
+walls-push-never-pull friction.
+
+Tolerances: the compiled energies and one Newton step from the same state are the same
+arithmetic in another order, so they agree to rounding — 1e-12 relative to the largest
+magnitude (measured ≤ 2e-15 for the energies, ≤ 1e-13 for the steps).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+import phasefront as pf
+from phasefront.column import ColumnModel
+from phasefront.column.compiled import available, energy_table, use_compiled
+from phasefront.column.janssen import compressive, wall_friction
+from phasefront.energy import (BucklingRelaxation, Custom, Quartic, RingBuckling, RingTangent,
+                               Tabulated, TwoParabola)
+from phasefront.errors import SceneError
+from phasefront.stepping.model import Control
+
+needs_numba = pytest.mark.skipif(not available(), reason="numba is not installed")
+
+ENERGIES = {
+    "ring_buckling": RingBuckling(),
+    "ring_stored": RingBuckling().split_dissipation()[0],
+    "quartic": Quartic(k=1e5, l1=0.8, l2=0.95, m=-1e3, q=3.0),
+    "two_parabola": TwoParabola(a=1.0, b=0.85, c=300.0, modulus=6e4, modulus_H=9e4,
+                                smoothing=400.0),
+    "two_parabola_kinked": TwoParabola(a=1.0, b=0.8, c=10.0, modulus=1e3),
+    "tabulated": Tabulated(np.linspace(0.7, 1.2, 23), RingTangent().phi(np.linspace(0.7, 1.2, 23))
+                           + BucklingRelaxation().phi(np.linspace(0.7, 1.2, 23))),
+    "sum_scaled": 2.5 * Quartic(k=10.0, l1=0.8, l2=1.0) + RingTangent(E_t=1e3) * 0.5,
+}
+
+
+@needs_numba
+@pytest.mark.parametrize("name", sorted(ENERGIES))
+def test_compiled_energy_equals_numpy(name: str) -> None:
+    """φ, φ', φ'' of every built-in energy in the kernel equal the numpy methods to 1e-12
+    (relative to the largest magnitude over the samples, which extend past a tabulated
+    energy's knots into its extrapolation)."""
+    from phasefront.column._energy_kernel import energy_arrays
+
+    e = ENERGIES[name]
+    lo, hi = e.domain
+    lam = np.linspace(max(lo, 0.66) + 1e-3, min(hi, 1.3) - 1e-3, 1001)
+    out = [np.empty_like(lam) for _ in range(3)]
+    table = energy_table(e)
+    assert table is not None
+    energy_arrays(lam, lam.size, *table, *out)
+    for got, ref in zip(out, (e.phi(lam), e.dphi(lam), e.d2phi(lam))):
+        scale = max(float(np.max(np.abs(ref))), 1e-300)
+        assert np.max(np.abs(got - ref)) <= 1e-12 * scale
+
+
+def test_custom_energy_is_not_compiled() -> None:
+    """A Custom energy is numpy code: no term table; 'auto' keeps the numpy path, 'compiled'
+    is a SceneError naming the key."""
+    e = Custom(lambda x: (x - 1.0) ** 2, domain=(0.5, 1.5))
+    assert energy_table(e) is None
+    assert use_compiled("auto", e) is None
+    if available():
+        with pytest.raises(SceneError, match="numerics.kernel.*Custom"):
+            use_compiled("compiled", e)
+
+
+def test_kernel_key_is_validated() -> None:
+    with pytest.raises(SceneError, match="numerics.kernel.*'auto', 'compiled', 'numpy'"):
+        pf.Scene.from_dict({"numerics": {"kernel": "fast"}})
+
+
+def _models(scene: dict) -> tuple[ColumnModel, ColumnModel]:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        num = ColumnModel(pf.Scene.from_dict({**scene, "numerics": {"kernel": "numpy"}}))
+        com = ColumnModel(pf.Scene.from_dict({**scene, "numerics": {"kernel": "compiled"}}))
+    assert num.table is None and com.table is not None
+    return num, com
+
+
+STEP_SCENES = {
+    "frictionless_quartic": {
+        "geometry": {"height": 0.1, "elements": 200},
+        "material": {"energy": ENERGIES["quartic"], "viscosity": 50.0, "capillarity": 1e-3},
+        "initial": {"state": "maxwell", "seed": 0.01}},
+    "resistance_heterogeneity": {
+        "geometry": {"height": 0.2, "elements": 200},
+        "material": {"energy": {"model": "ring_buckling"}},
+        "heterogeneity": {"amplitude": 10.0, "seed": 1}},
+    "janssen_resistance": {
+        "geometry": {"height": 0.2, "elements": 200, "width": 0.2, "thickness": 0.0019},
+        "material": {"energy": {"model": "ring_buckling"}},
+        "walls": {"friction": 0.01, "lateral_ratio": 0.4}},
+    "janssen_tabulated": {
+        "geometry": {"height": 0.1, "elements": 100, "diameter": 0.1},
+        "material": {"energy": ENERGIES["tabulated"], "viscosity": 20.0, "capillarity": 1e-4},
+        "walls": {"friction": 0.3}},
+}
+
+
+@needs_numba
+@pytest.mark.parametrize("name", sorted(STEP_SCENES))
+@pytest.mark.parametrize("kind", ["displacement", "pressure"])
+def test_one_step_equals_numpy(name: str, kind: str) -> None:
+    """From the same state, three steps of 0.05 s (several Newton iterations each)
+    gives the same stretches, pressures and displacements on both paths to 1e-12 and the same
+    iteration count."""
+    num, com = _models(STEP_SCENES[name])
+    st = num.initial_state()
+    dt = 0.05
+    for _ in range(3):
+        if kind == "displacement":
+            ctrl = Control("displacement", st["d"] + 1e-4 * dt, 1e-4)
+        else:
+            ctrl = Control("pressure", st["P"] + 50.0 * dt, 50.0)
+        a = num.step(st, st["t"] + dt, dt, ctrl)
+        b = com.step(st, st["t"] + dt, dt, ctrl)
+        assert a.converged and b.converged, (a.reason, b.reason)
+        assert a.iterations == b.iterations
+        for key in ("lam", "p", "u"):
+            x, y = a.state[key], b.state[key]
+            assert np.max(np.abs(x - y)) <= 1e-12 * max(float(np.max(np.abs(x))), 1e-3)
+        st = a.state
+
+
+def test_walls_push_never_pull() -> None:
+    """The friction takes the compressive part of p: zero where the column is in tension,
+    exactly p from ε on, C¹ and monotone between."""
+    eps = 2.0
+    p = np.linspace(-10.0, 10.0, 2001)
+    pp, dpp = compressive(p, eps)
+    assert np.all(pp[p <= 0] == 0.0) and np.all(dpp[p <= 0] == 0.0)
+    assert np.array_equal(pp[p >= eps], p[p >= eps]) and np.all(dpp[p >= eps] == 1.0)
+    assert np.all(np.diff(pp) >= 0) and np.all(pp <= np.maximum(p, 0.0))
+    h = 1e-6  # derivative consistent with a central difference
+    inner = (p > 0) & (p < eps)
+    fd = (compressive(p[inner] + h, eps)[0] - compressive(p[inner] - h, eps)[0]) / (2 * h)
+    assert np.allclose(dpp[inner], fd, rtol=1e-6, atol=1e-9)
+    q = np.ones_like(p)
+    assert np.all(wall_friction(np.full_like(p, 0.9), p, q, eps)[p < 0] == 0.0)
+
+
+@pytest.mark.parametrize("kernel", ["numpy", "compiled"])
+def test_a_column_in_tension_has_no_wall_friction(kernel: str) -> None:
+    """A relaxed start with φ'(1) > 0 is a column in tension (p = −φ'(1) < 0): while the
+    ram pressure is tensile the walls transmit nothing, so the bottom carries the ram
+    pressure (to the Newton tolerance) and no wall work is done; once compressed the run goes
+    on with Janssen friction and completes."""
+    if kernel == "compiled" and not available():
+        pytest.skip("numba is not installed")
+    e = TwoParabola(a=0.98, b=0.85, c=300.0, modulus=6e4, smoothing=400.0)
+    assert float(e.dphi(1.0)) > 0
+    r = pf.run({"geometry": {"height": 0.1, "elements": 100, "diameter": 0.1},
+                "walls": {"friction": 0.3},
+                "material": {"energy": e, "viscosity": 20.0, "capillarity": 0.1},
+                "ram": {"velocity": 1e-3, "stroke": 0.004},
+                "numerics": {"kernel": kernel}}, progress=False)
+    assert r.completed, r.stop_reason
+    h = r.history
+    tension = h["ram_pressure"] < 0
+    assert tension.sum() > 3 and (~tension).sum() > 3
+    p_scale = abs(h["ram_pressure"]).max()
+    assert np.max(np.abs(h["bottom_pressure"][tension] - h["ram_pressure"][tension])) < 1e-6 * p_scale
+    assert np.all(h["wall_dissipation"][tension] == 0.0)
+    assert h["bottom_pressure"][-1] < 0.9 * h["ram_pressure"][-1]  # friction once compressed
