@@ -22,8 +22,6 @@ from .newton import MERIT_NOISE
 
 __all__ = ["frictionless_newton", "gtsv2"]
 
-#: failure reasons, by code (0 = converged)
-REASONS = ("", "domain", "nan", "singular", "line_search", "newton")
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -194,7 +192,7 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
                         coefs: Any) -> tuple[int, int, float]:
     """Newton solve from ``z0``, the last iterate written to ``out``; ``fp = [h, κ, η, Δt, p_f,
     w, p_scale, tol, λ_lo, λ_hi, control value]``. Returns ``(reason code, iterations,
-    max|r|)``, code 0 when converged (see :data:`REASONS`)."""
+    max|r|)``, code 0 when converged (see :data:`.compiled.REASONS`)."""
     n = z0.shape[0] - 1
     z = z0.copy()
     h, kappa, tol, lo, hi = fp[0], fp[1], fp[7], fp[8], fp[9]

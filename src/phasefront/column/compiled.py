@@ -27,8 +27,12 @@ from numpy.typing import NDArray
 from ..energy import Energy
 from ..energy.base import Scaled, Sum
 from ..errors import SceneError
+from .janssen import PUSH_SCALE
 
-__all__ = ["available", "energy_table", "use_compiled", "EnergyTable"]
+__all__ = ["available", "energy_table", "use_compiled", "EnergyTable", "REASONS"]
+
+#: failure reasons of the compiled Newton solves, by code (0 = converged)
+REASONS = ("", "domain", "nan", "singular", "line_search", "newton")
 
 Array = NDArray[np.float64]
 #: (kinds, params, factors, knots, coefs) — see :mod:`._energy_kernel`
@@ -147,7 +151,7 @@ def frictionless_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_
     n = m.size
     sh = shift if shift is not None else _zeros(n)
     ls = lam_s if lam_s is not None else _zeros(n)
-    lw = lower if isinstance(lower, np.ndarray) else np.full(n, float(lower))
+    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
     out = np.empty_like(z0)
     code, its, res = kern.frictionless_newton(z0, out, m, kd, lam_n, sh, ls, lw, fp,
                                               displacement, shift is not None,
@@ -165,7 +169,7 @@ def janssen_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Ar
     n = m.size
     sh = shift if shift is not None else _zeros(n)
     ls = lam_s if lam_s is not None else _zeros(n)
-    lw = lower if isinstance(lower, np.ndarray) else np.full(n, float(lower))
+    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
     out = np.empty_like(z0)
     code, its, res = kern.janssen_newton(z0, out, m, kd, lam_n, sh, ls, lw, u_w, fp,
                                          displacement, shift is not None,
@@ -173,11 +177,120 @@ def janssen_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Ar
     return out, code, its, res
 
 
-_ZEROS: dict[int, Array] = {}
+_CONST: dict[tuple[int, float], Array] = {}
+
+
+def _full(n: int, value: float) -> Array:
+    """A cached array of ``n`` times ``value``, only ever passed as a kernel *input*."""
+    z = _CONST.get((n, value))
+    if z is None:
+        if len(_CONST) > 64:
+            _CONST.clear()
+        z = _CONST[(n, value)] = np.full(n, value)
+    return z
 
 
 def _zeros(n: int) -> Array:
-    z = _ZEROS.get(n)
-    if z is None:
-        z = _ZEROS[n] = np.zeros(n)
-    return z
+    return _full(n, 0.0)
+
+
+# -- the per-step work around the Newton solve (model methods on the compiled path) ----------
+def _steps() -> Any:
+    from . import _step_kernel  # numba loads here, not at import
+
+    return _step_kernel
+
+
+def max_step(model: Any, state: dict, dt: float) -> float:
+    """:meth:`.model.ColumnModel.max_step` in one compiled pass (Sturm counts, no LAPACK)."""
+    g = model.grid
+    f = 1.5 if model.order == 2 else 1.0
+    return float(_steps().spinodal_limit(state["lam"], g.weights, model._kd, model.kappa, g.h,
+                                         model.eta, float(dt), f, *model.table))
+
+
+def advance(model: Any, state: dict, t: float, dt: float, lam: Array, p: Array, u: Array | None,
+            d: float, P: float, lam_star: Array, dt_eff: float,
+            lower: Array | float) -> dict | None:
+    """:meth:`.model.ColumnModel._advance` with the budget and internal variables from one
+    compiled pass (``u is None``: frictionless, ``u = d + ∫(λ − 1)`` computed there); ``None``
+    when something is not finite."""
+    g = model.grid
+    n = g.nodes
+    lam_s = state.get("lam_s")
+    has_res = lam_s is not None and model.p_f > 0.0
+    uniform = u is None
+    if uniform:
+        u = np.empty(n)
+    lam_s_new = np.empty(n if has_res else 1)
+    u_w = state.get("u_w")
+    u_w_new = np.empty(n if u_w is not None else 1)
+    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
+    visc, resist, wall, finite = _steps().advance(
+        lam, state["lam"], lam_star, dt_eff, g.weights, g.h, model.eta,
+        lam_s if lam_s is not None else _zeros(n), lw, model.p_f, model.law.w, has_res, p, u,
+        state["u"], u_w if u_w is not None else _zeros(n), model.c if u_w is not None else 0.0,
+        model.slip, PUSH_SCALE * model.p_scale, uniform, d, lam_s_new, u_w_new)
+    ram_work = state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"])
+    if not (finite and np.isfinite(ram_work) and np.isfinite(P) and np.isfinite(d)):
+        return None
+    new = {
+        "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
+        "lam_prev": state["lam"], "u_prev": state["u"], "ram_work": ram_work,
+        "viscous_dissipation": state["viscous_dissipation"] + visc,
+        "wall_dissipation": state["wall_dissipation"] + wall,
+        "resistance_dissipation": state["resistance_dissipation"] + resist,
+        "stored_energy0": state["stored_energy0"],
+    }
+    if lam_s is not None:
+        new["lam_s"] = lam_s_new if has_res else lam_s
+    if u_w is not None:
+        new["u_w"] = u_w_new
+    if "lam_prev" in state:
+        new["lam_prev2"] = state["lam_prev"]
+    return new
+
+
+def error_estimate(model: Any, new: dict, old: dict, older: dict | None) -> float:
+    """:func:`phasefront.stepping.time_error.step_error` of ``λ``, compiled."""
+    if old.get("dt", 0.0) <= 0.0 or "lam_prev" not in old:
+        return 0.0
+    dt1 = older.get("dt", 0.0) if older is not None else 0.0
+    bdf2 = model.order == 2 and "lam_prev2" in old and dt1 > 0.0
+    y2 = old["lam_prev2"] if bdf2 else old["lam_prev"]
+    return float(_steps().milne(new["lam"], float(new["t"]), old["lam"], float(old["t"]),
+                                old["lam_prev"], float(old["dt"]), y2, float(dt1), bdf2,
+                                model.scene.numerics.error_norm == "rms", model.grid.weights))
+
+
+def diagnostics(model: Any, state: dict) -> dict[str, float]:
+    """:meth:`.model.ColumnModel.diagnostics` from one compiled pass over the nodes."""
+    g = model.grid
+    lam = state["lam"]
+    out = np.empty(8)
+    sh = model.shift
+    level = model.lam_mid if model.mx is not None else 0.0
+    _steps().diagnostics(lam, g.X, g.weights, g.h, level, model.mx is not None, model.kappa,
+                         sh if sh is not None else _zeros(g.nodes), sh is not None,
+                         *model.table, out)
+    X_f, domains, x_f, length, stored, integral, lmin, lmax = out.tolist()
+    dissipated = (state["viscous_dissipation"] + state["wall_dissipation"]
+                  + state["resistance_dissipation"])
+    return {
+        "ram_displacement": state["d"],
+        "ram_pressure": state["P"],
+        "bottom_pressure": float(state["p"][-1]),
+        "front_position": x_f,
+        "front_reference": X_f,
+        "alpha": length / g.length,
+        "h_domains": domains,
+        "stored_energy": stored,
+        "ram_work": state["ram_work"],
+        "viscous_dissipation": state["viscous_dissipation"],
+        "wall_dissipation": state["wall_dissipation"],
+        "resistance_dissipation": state["resistance_dissipation"],
+        "energy_residual": state["ram_work"] - (stored - state["stored_energy0"]) - dissipated,
+        "mass_error": abs(integral - (g.length - state["d"])) / g.length,
+        "lam_min": lmin,
+        "lam_max": lmax,
+    }

@@ -29,16 +29,18 @@ from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
-from .compiled import use_compiled
+from . import compiled
+from .compiled import REASONS, use_compiled
 from .frictionless import solve_frictionless_step
 from .grid import Grid
-from .janssen import solve_janssen_step
-from .local import LocalLaw
+from .janssen import PUSH_SCALE, solve_janssen_step, wall_friction, wall_sign
+from .local import LocalLaw, rearrangement_window
 from .newton import NewtonResult
 
 __all__ = ["ColumnModel", "wall_friction_coefficient", "interface_width"]
 
 Array = NDArray[np.float64]
+_EPS = float(np.finfo(float).eps)
 
 
 def wall_friction_coefficient(scene: Scene) -> float:
@@ -204,6 +206,8 @@ class ColumnModel:
         eigenvalue, O(N)). This is physics.md §7's bound ``η/Δt > max(−φ'')`` sharpened by the
         capillary term; it binds only while something transforms. ``inf`` when nothing does.
         """
+        if self.table is not None:
+            return compiled.max_step(self, state, dt)
         lam = state["lam"]
         d2_min = float(np.min(self.stored.d2phi(lam)))
         if d2_min >= 0.0:
@@ -230,8 +234,6 @@ class ColumnModel:
         """Lower bound ``b = −χ(λ_n)`` of the friction resistance (see :mod:`.local`)."""
         if self.p_f == 0.0 or self.mx is None:
             return 0.0
-        from .local import rearrangement_window
-
         return -rearrangement_window(lam_n, self.mx.lam_H, self.mx.lam_L)
 
     def newton_tolerance(self, dt_eff: float) -> float:
@@ -240,7 +242,7 @@ class ColumnModel:
         Evaluating ``η (λ − λ*)/Δt`` and ``κ K λ`` loses ``ε (η/Δt + 4κ/h²)`` Pa to rounding; a
         tolerance below that cannot be met however good the iterate (tiny ``Δt``).
         """
-        floor = 64.0 * np.finfo(float).eps * (self.eta / dt_eff + 4.0 * self.kappa / self.grid.h**2)
+        floor = 64.0 * _EPS * (self.eta / dt_eff + 4.0 * self.kappa / self.grid.h**2)
         return max(self.scene.numerics.newton_tol, floor / self.p_scale)
 
     def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
@@ -270,6 +272,9 @@ class ColumnModel:
             P = float(res.z[g.nodes]) if control.kind == "displacement" else control.value
             d = g.integral(1.0 - lam) if control.kind == "pressure" else control.value
             p = np.full(g.nodes, P)
+            if self.table is not None:
+                return self._advance_compiled(state, t, dt, lam, p, None, d, P, lam_star,
+                                              dt_eff, lower, res)
             u = d + g.cumulative(lam - 1.0)
         else:
             d_guess = control.value if control.kind == "displacement" else state["d"]
@@ -285,6 +290,9 @@ class ColumnModel:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
             P, d = float(p[0]), float(u[0])
+            if self.table is not None:
+                return self._advance_compiled(state, t, dt, lam, p, u, d, P, lam_star, dt_eff,
+                                              lower, res)
         new = self._advance(state, t, dt, lam, p, u, d, P)
         return StepOutcome(new, True, res.iterations, "", res.residual)
 
@@ -297,8 +305,6 @@ class ColumnModel:
             return solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess,
                                            P_guess, dt_eff, control, self.p_scale, tol, max_it,
                                            self.domain, lower)
-        from .compiled import frictionless_newton
-
         n, m = g.nodes, g.weights
         displacement = control.kind == "displacement"
         z0 = np.empty(n + 1)
@@ -308,11 +314,9 @@ class ColumnModel:
             z0[:n] += (np.dot(m, 1.0 - z0[:n]) - control.value) / np.sum(m)
         fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
                        tol, self.domain[0], self.domain[1], control.value])
-        z, code, its, r = frictionless_newton(self.table, z0, m, self._kd, lam_star,
+        z, code, its, r = compiled.frictionless_newton(self.table, z0, m, self._kd, lam_star,
                                               self.shift, lam_s, lower, fp, displacement,
                                               max_it)
-        from ._frictionless_kernel import REASONS
-
         return NewtonResult(z, code == 0, its, r, REASONS[code])
 
     def _janssen(self, hist: dict, guess: dict, dt_eff: float, control: Control, tol: float,
@@ -322,20 +326,25 @@ class ColumnModel:
         if self.table is None:
             return solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
                                       dt_eff, control, self.p_scale, tol, max_it, self.domain)
-        from ._frictionless_kernel import REASONS
-        from .compiled import janssen_newton
-        from .janssen import PUSH_SCALE
-
         n = g.nodes
         z0 = np.empty(3 * n)
         z0[0::3], z0[1::3], z0[2::3] = guess["lam"], guess["p"], guess["u"]
         fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
                        tol, self.domain[0], self.domain[1], control.value, self.c, self.slip,
                        PUSH_SCALE * self.p_scale])
-        z, code, its, r = janssen_newton(self.table, z0, g.weights, self._kd, hist["lam"],
+        z, code, its, r = compiled.janssen_newton(self.table, z0, g.weights, self._kd, hist["lam"],
                                          self.shift, hist["lam_s"], hist["lower"], hist["u_w"],
                                          fp, control.kind == "displacement", max_it)
         return NewtonResult(z, code == 0, its, r, REASONS[code])
+
+    def _advance_compiled(self, state: State, t: float, dt: float, lam: Array, p: Array,
+                          u: Array | None, d: float, P: float, lam_star: Array, dt_eff: float,
+                          lower: Array | float, res: NewtonResult) -> StepOutcome:
+        """The step's outcome on the compiled path (the new state checked finite there)."""
+        new = compiled.advance(self, state, t, dt, lam, p, u, d, P, lam_star, dt_eff, lower)
+        if new is None:
+            return StepOutcome(None, False, res.iterations, "nan", res.residual)
+        return StepOutcome(new, True, res.iterations, "", res.residual, finite=True)
 
     def _advance(self, state: State, t: float, dt: float, lam: Array, p: Array, u: Array,
                  d: float, P: float) -> State:
@@ -351,8 +360,6 @@ class ColumnModel:
         resist = g.integral(self.law.resistance(lam, lam_s, lower) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
-            from .janssen import PUSH_SCALE, wall_friction, wall_sign
-
             q, _ = wall_sign(u, state["u_w"], self.slip)
             f = wall_friction(lam, p, q, PUSH_SCALE * self.p_scale)
             wall = g.integral(self.c * f * (u - state["u"]))
@@ -368,8 +375,6 @@ class ColumnModel:
         if lam_s is not None:
             new["lam_s"] = self.law.slider_update(lam, lam_s, lower)
         if "u_w" in state:
-            from .janssen import wall_sign
-
             new["u_w"] = u - self.slip * wall_sign(u, state["u_w"], self.slip)[0]
         if "lam_prev" in state:
             new["lam_prev2"] = state["lam_prev"]
@@ -379,10 +384,14 @@ class ColumnModel:
         """Local time error of the step in λ over the nodes (``numerics.error_norm``: max or
         the weighted rms), by Milne's device (:mod:`phasefront.stepping.time_error`): backward
         Euler from the last two states, BDF2 from the last three. 0 for the first step."""
+        if self.table is not None:
+            return compiled.error_estimate(self, new, old, older)
         return step_error(new, old, older, "lam", self.order, self.scene.numerics.error_norm,
                           self.grid.weights)
 
     def diagnostics(self, state: State) -> dict[str, float]:
+        if self.table is not None:
+            return compiled.diagnostics(self, state)
         from ..diagnostics.front import front_crossings, h_fraction
 
         g = self.grid

@@ -83,7 +83,8 @@ def _attempt(model: Model, state: State, t_new: float, dt: float, control: Any) 
         outcome = model.step(state, t_new, dt, control)
     except NUMERICAL_ERRORS as exc:
         return StepOutcome(None, False, 0, type(exc).__name__, float("nan"))
-    if outcome.converged and (outcome.state is None or not state_is_finite(outcome.state)):
+    if outcome.converged and (outcome.state is None
+                              or not (outcome.finite or state_is_finite(outcome.state))):
         return StepOutcome(None, False, outcome.iterations, "nan", outcome.residual)
     return outcome
 

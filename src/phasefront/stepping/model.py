@@ -43,7 +43,9 @@ class StepOutcome:
     """Result of one attempted implicit step.
 
     ``state`` is the new state when ``converged``; ``reason`` says why not otherwise
-    (``"newton"``, ``"line_search"``, ``"inverted"``, ``"domain"``, ``"nan"``).
+    (``"newton"``, ``"line_search"``, ``"inverted"``, ``"domain"``, ``"nan"``). ``finite``: the
+    model has already checked that every value of ``state`` is finite (the driver then skips
+    its own check).
     """
 
     state: State | None
@@ -51,6 +53,7 @@ class StepOutcome:
     iterations: int
     reason: str = ""
     residual: float = float("nan")
+    finite: bool = False
 
 
 @dataclass

@@ -1,0 +1,251 @@
+"""Compiled per-step work of the column around the Newton solve (numba): the spinodal step
+limit, the energy-budget update, the history row's diagnostics and Milne's error estimate.
+
+Twins of :meth:`.model.ColumnModel.max_step`, ``_advance``, ``diagnostics`` and
+:func:`phasefront.stepping.time_error.step_error`, in one pass over the nodes each, so the
+driver's per-step cost is not a few dozen small numpy calls. Imported only by
+:mod:`.compiled`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numba
+import numpy as np
+
+from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
+
+__all__ = ["spinodal_limit", "advance", "diagnostics", "milne"]
+
+_NJ = dict(cache=True, nogil=True, error_model="numpy")
+
+
+@numba.njit(**_NJ)
+def _count_below(diag: Any, off: Any, sigma: float) -> int:
+    """Sturm count: eigenvalues of the symmetric tridiagonal ``(diag, off)`` below ``sigma``."""
+    n = diag.shape[0]
+    count = 0
+    q = diag[0] - sigma
+    if q < 0.0:
+        count += 1
+    for i in range(1, n):
+        if q == 0.0:
+            q = 1e-300
+        q = diag[i] - sigma - off[i - 1] * off[i - 1] / q
+        if q < 0.0:
+            count += 1
+    return count
+
+
+@numba.njit(**_NJ)
+def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float, dt: float,
+                   f: float, kinds: Any, params: Any, factors: Any, knots: Any,
+                   coefs: Any) -> float:
+    """:meth:`.model.ColumnModel.max_step`: ``inf`` unless the incremental Hessian
+    ``diag(m (φ'' + η/Δt*)) + κK`` loses definiteness within the proposed ``dt``; then
+    ``0.8 η f/(−μ)``, ``μ`` the smallest eigenvalue of ``M^{-1/2}(diag(m φ'') + κK)M^{-1/2}``
+    (bisection with Sturm counts to full precision). ``f = 1.5`` for BDF2, 1 for Euler. The
+    Sturm count at ``σ = −0.8 η f/dt`` decides first whether the limit binds (``μ < σ``)."""
+    n = lam.shape[0]
+    e0 = np.empty(n)
+    e1 = np.empty(n)
+    d2 = np.empty(n)
+    energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, d2)
+    d2_min = np.inf
+    for i in range(n):
+        d2_min = min(d2_min, d2[i])
+    if not d2_min < 0.0:
+        return np.inf
+    if eta / (dt / f) > -d2_min / 0.8:
+        return np.inf
+    diag = np.empty(n)
+    off = np.empty(max(n - 1, 1))
+    for i in range(n):
+        diag[i] = (m[i] * d2[i] + kd[i]) / m[i]
+    for i in range(n - 1):
+        off[i] = (-kappa / h) / math.sqrt(m[i] * m[i + 1])
+    sigma = -0.8 * eta * f / dt
+    if _count_below(diag, off, sigma) == 0:
+        return np.inf  # μ ≥ σ: the limit is at least dt, it does not bind
+    lo = np.inf  # Gershgorin lower bound
+    for i in range(n):
+        r = 0.0
+        if i > 0:
+            r += abs(off[i - 1])
+        if i < n - 1:
+            r += abs(off[i])
+        lo = min(lo, diag[i] - r)
+    hi = sigma
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi or hi - lo <= 4e-16 * max(abs(lo), abs(hi)):
+            break
+        if _count_below(diag, off, mid) >= 1:
+            hi = mid
+        else:
+            lo = mid
+    mu = 0.5 * (lo + hi)
+    if mu >= 0.0:
+        return np.inf
+    return 0.8 * eta / (-mu) * f
+
+
+@numba.njit(**_NJ)
+def advance(lam: Any, lam_n: Any, lam_star: Any, dt_eff: float, m: Any, h: float, eta: float,
+            lam_s: Any, lower: Any, p_f: float, w: float, has_res: bool, p: Any, u: Any,
+            u_old: Any, u_w: Any, c: float, slip: float, eps: float, uniform: bool, d: float,
+            lam_s_new: Any, u_w_new: Any) -> tuple[float, float, float, bool]:
+    """The energy budget over the step and the internal variables after it (``_advance``):
+    returns ``(viscous, resistance, wall dissipation, all finite)``; fills ``lam_s_new``
+    (``λ + r/k``) with a resistance, ``u_w_new`` (``u − s q``) with wall friction, and, for a
+    frictionless column (``uniform``), ``u = d + ∫(λ − 1)``."""
+    n = lam.shape[0]
+    visc = 0.0
+    resist = 0.0
+    wall = 0.0
+    finite = True
+    if uniform:
+        u[0] = d
+        acc = 0.0
+        for i in range(1, n):
+            acc += 0.5 * h * ((lam[i] - 1.0) + (lam[i - 1] - 1.0))
+            u[i] = d + acc
+    for i in range(n):
+        x = lam[i]
+        visc += m[i] * (eta * (x - lam_star[i]) / dt_eff * (x - lam_n[i]))
+        if has_res:
+            r = p_f * clip_between_point((lam_s[i] - x) / w, lower[i])[1]
+            resist += m[i] * (r * (lam_n[i] - x))
+            lam_s_new[i] = x + r / (p_f / w)
+            finite = finite and math.isfinite(lam_s_new[i])
+        if c > 0.0:
+            _, gq, _ = rounded_clip_point(0.5 * ((u[i] - u_w[i]) / slip + 1.0))
+            q = 2.0 * gq - 1.0
+            t = min(max(p[i] / eps, 0.0), 1.0)
+            pp = p[i] * t * (2.0 - t) if t < 1.0 else p[i]
+            wall += m[i] * (c * (x * pp * q) * (u[i] - u_old[i]))
+            u_w_new[i] = u[i] - slip * q
+            finite = finite and math.isfinite(u_w_new[i])
+        finite = finite and math.isfinite(x) and math.isfinite(u[i]) and math.isfinite(p[i])
+    finite = finite and math.isfinite(visc) and math.isfinite(resist) and math.isfinite(wall)
+    return visc, resist, wall, finite
+
+
+@numba.njit(**_NJ)
+def diagnostics(lam: Any, X: Any, m: Any, h: float, level: float, has_mx: bool, kappa: float,
+                shift: Any, has_shift: bool, kinds: Any, params: Any, factors: Any, knots: Any,
+                coefs: Any, out: Any) -> None:
+    """The column's history diagnostics in one pass (``ColumnModel.diagnostics``):
+    ``out = [X_f, H domains, x_f, H length, stored energy, ∫λ dX, min λ, max λ]``."""
+    n = lam.shape[0]
+    e0 = np.empty(n)
+    e1 = np.empty(n)
+    e2 = np.empty(n)
+    energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    stored = 0.0
+    grad = 0.0
+    integral = 0.0
+    comp = 0.0  # Neumaier compensation of ∫λ (the mass error is a difference of it)
+    lmin = np.inf
+    lmax = -np.inf
+    for i in range(n):
+        x = lam[i]
+        e = e0[i] - shift[i] * (x - 1.0) if has_shift else e0[i]
+        stored += m[i] * e
+        v = m[i] * x
+        t = integral + v
+        if abs(integral) >= abs(v):
+            comp += (integral - t) + v
+        else:
+            comp += (v - t) + integral
+        integral = t
+        lmin = min(lmin, x)
+        lmax = max(lmax, x)
+        if i < n - 1:
+            grad += (lam[i + 1] - x) ** 2
+    out[4] = stored + kappa * (0.5 * grad / h)
+    out[5] = integral + comp
+    out[6] = lmin
+    out[7] = lmax
+    out[0] = out[1] = out[2] = out[3] = 0.0
+    if not has_mx:
+        return
+    # front_crossings: H domains, first exit from H counted from the ram
+    starts = 1 if lam[0] < level else 0
+    exit_i = -1
+    for i in range(n - 1):
+        a = lam[i] < level
+        b = lam[i + 1] < level
+        if b and not a:
+            starts += 1
+        if a and not b and exit_i < 0:
+            exit_i = i
+    out[1] = starts
+    Xf = 0.0
+    if lam[0] < level:
+        if exit_i < 0:
+            Xf = X[n - 1]
+        else:
+            i = exit_i
+            t = (level - lam[i]) / (lam[i + 1] - lam[i])
+            Xf = X[i] + t * (X[i + 1] - X[i])
+    out[0] = Xf
+    # h_fraction: length where the P1 interpolant is below the level
+    length = 0.0
+    for i in range(n - 1):
+        a = lam[i] - level
+        b = lam[i + 1] - level
+        he = X[i + 1] - X[i]
+        if a < 0 and b < 0:
+            length += he
+        elif (a < 0) != (b < 0):
+            t = a / (a - b)
+            length += (t if a < 0 else 1.0 - t) * he
+    out[3] = length
+    # x_f = ∫_0^{X_f} λ dX (np.interp of the trapezoidal cumulative integral)
+    if Xf > 0.0:
+        acc = 0.0
+        xf = 0.0
+        for i in range(n - 1):
+            nxt = acc + 0.5 * h * (lam[i + 1] + lam[i])
+            if Xf <= X[i + 1] or i == n - 2:
+                s = (Xf - X[i]) / (X[i + 1] - X[i])
+                xf = acc + s * (nxt - acc)
+                break
+            acc = nxt
+        out[2] = xf
+
+
+@numba.njit(**_NJ)
+def milne(y: Any, t: float, y0: Any, t0: float, y1: Any, dt0: float, y2: Any, dt1: float,
+          bdf2: bool, rms: bool, w: Any) -> float:
+    """:func:`phasefront.stepping.time_error.milne_error` reduced by ``max`` or the weighted
+    rms (:func:`~phasefront.stepping.time_error.reduce_error`)."""
+    n = y.shape[0]
+    acc = 0.0
+    wsum = 0.0
+    if bdf2:
+        tm = t0 - dt0
+        tmm = tm - dt1
+        l0 = (t - tm) * (t - tmm) / ((t0 - tm) * (t0 - tmm))
+        lm = (t - t0) * (t - tmm) / ((tm - t0) * (tm - tmm))
+        lmm = (t - t0) * (t - tm) / ((tmm - t0) * (tmm - tm))
+    else:
+        dt = t - t0
+        fac = dt / (dt + dt0)
+        rat = dt / dt0
+    for i in range(n):
+        if bdf2:
+            e = 2.0 / 11.0 * abs(y[i] - (l0 * y0[i] + lm * y1[i] + lmm * y2[i]))
+        else:
+            e = fac * abs(y[i] - (y0[i] + rat * (y0[i] - y1[i])))
+        if rms:
+            acc += w[i] * e * e
+            wsum += w[i]
+        elif not e <= acc:
+            acc = e
+    if rms:
+        return math.sqrt(acc / wsum)
+    return acc
