@@ -27,21 +27,29 @@ _NJ = dict(cache=True, nogil=True, error_model="numpy")
 @numba.njit(**_NJ)
 def band_solve(A: Any, b: Any) -> bool:
     """Solve ``A x = b`` in place (``b`` ← ``x``); ``A[i, j − i + KL]`` holds row ``i``
-    (columns ``i − KL … i + KU + KL``), overwritten by the factors. False if singular."""
+    (columns ``i − KL … i + KU + KL``), overwritten by the factors. Gaussian elimination with
+    partial pivoting; each row's last nonzero column is tracked so the structural zeros of the
+    band cost nothing. False if singular."""
     n = b.shape[0]
+    last = np.empty(n, dtype=np.int64)  # last nonzero column of each row
+    for i in range(n):
+        j = min(i + KU, n - 1)
+        while j > i and A[i, j - i + KL] == 0.0:
+            j -= 1
+        last[i] = j
     for k in range(n):
-        # pivot: largest |A[r, k]| for r in k … k + KL
+        rmax = min(k + KL + 1, n)
         p = k
         best = abs(A[k, KL])
-        for r in range(k + 1, min(k + KL + 1, n)):
+        for r in range(k + 1, rmax):
             v = abs(A[r, k - r + KL])
             if v > best:
                 best = v
                 p = r
         if best == 0.0 or not math.isfinite(best):
             return False
-        jmax = min(k + KU + KL + 1, n)
         if p != k:
+            jmax = max(last[k], last[p]) + 1
             for j in range(k, jmax):
                 t = A[k, j - k + KL]
                 A[k, j - k + KL] = A[p, j - p + KL]
@@ -49,16 +57,23 @@ def band_solve(A: Any, b: Any) -> bool:
             t = b[k]
             b[k] = b[p]
             b[p] = t
+            lt = last[k]
+            last[k] = last[p]
+            last[p] = lt
         inv = 1.0 / A[k, KL]
-        for r in range(k + 1, min(k + KL + 1, n)):
+        jk = last[k] + 1
+        for r in range(k + 1, rmax):
             l = A[r, k - r + KL] * inv
             if l != 0.0:
-                for j in range(k + 1, jmax):
+                A[r, k - r + KL] = 0.0
+                for j in range(k + 1, jk):
                     A[r, j - r + KL] -= l * A[k, j - k + KL]
                 b[r] -= l * b[k]
+                if last[k] > last[r]:
+                    last[r] = last[k]
     for i in range(n - 1, -1, -1):
         acc = b[i]
-        for j in range(i + 1, min(i + KU + KL + 1, n)):
+        for j in range(i + 1, last[i] + 1):
             acc -= A[i, j - i + KL] * b[j]
         b[i] = acc / A[i, KL]
     return True
