@@ -112,8 +112,13 @@ def run_phasefront(P: ColumnProblem, elements: int, rtol: float) -> dict[str, An
                         np.interp(tt, h["time"], h["front_reference"]))}
 
 
+#: keyword arguments of each peer: solve_ivp gets the analytic sparse (tridiagonal) Jacobian,
+#: as a careful user would give it (the dense exact one is O(N³) per factorisation)
+PEER_OPTIONS: dict[str, dict[str, Any]] = {"mol_scipy": {"jacobian": "tridiagonal"}}
+
+
 def run_peer(name: str, P: ColumnProblem, cells: int, rtol: float) -> dict[str, Any]:
-    r = PEERS[name](P, cells, rtol)
+    r = PEERS[name](P, cells, rtol, **PEER_OPTIONS.get(name, {}))
     return {"runtime": r.runtime, "compile_time": r.compile_time, "steps": r.steps,
             "rhs": r.rhs_evaluations, "_series": (r.time, r.ram_pressure, r.front_position)}
 
@@ -288,7 +293,8 @@ def scaling_child(n: int, steps: int) -> dict[str, Any]:
     """One short run at ``n`` elements (called in a subprocess): per-iteration costs, RSS."""
     P = quartic_scene()
     sc = scene_from_problem(P, n, 1e-4, max_steps=steps)
-    with common.quiet():
+    with common.quiet():  # warm-up: load the compiled kernels from numba's cache
+        pf.run(scene_from_problem(P, 50, 1e-4, max_steps=3), progress=False)
         r = pf.run(sc, progress=False)
     it = max(r.stats["newton_iterations"], 1)
     step_time = r.profile.get("step", math.nan)
@@ -296,6 +302,7 @@ def scaling_child(n: int, steps: int) -> dict[str, Any]:
             "accepted": r.stats["accepted"], "newton": it, "step_time": step_time,
             "per_iteration": step_time / it,
             "per_step": step_time / max(r.stats["accepted"], 1),
+            "per_step_total": r.runtime / max(r.stats["accepted"], 1),
             "diagnostics_per_step": r.profile.get("diagnostics", 0.0) / max(r.stats["accepted"], 1),
             "setup": r.profile.get("setup", math.nan), "runtime": r.runtime,
             "maxrss_mb": common.rss_mb(), "stop_reason": r.stop_reason,
@@ -319,7 +326,8 @@ def scaling(quick: bool, repeat: int) -> dict[str, Any]:
                 raise RuntimeError(f"scaling child {n} failed: {cp.stderr[-2000:]}")
             res.append(json.loads(cp.stdout.strip().splitlines()[-1]))
         row = dict(res[-1])
-        for k in ("per_iteration", "per_step", "diagnostics_per_step", "runtime"):
+        for k in ("per_iteration", "per_step", "per_step_total", "diagnostics_per_step",
+                  "runtime"):
             row[k] = float(np.median([r[k] for r in res]))
         if base_rss is None:
             cp = subprocess.run([sys.executable, "-c", "import sys; sys.path.insert(0, %r); "
@@ -330,8 +338,9 @@ def scaling(quick: bool, repeat: int) -> dict[str, Any]:
         row["rss_over_import_mb"] = row["maxrss_mb"] - base_rss
         rows.append(row)
         print(f"   N={n:8d}  per Newton iteration {row['per_iteration'] * 1e3:9.3f} ms  per step "
-              f"{row['per_step'] * 1e3:9.3f} ms  ({row['newton']} iterations/{row['accepted']} "
-              f"steps)  peak RSS {row['maxrss_mb']:7.1f} MiB", flush=True)
+              f"{row['per_step'] * 1e3:9.3f} ms (everything included "
+              f"{row['per_step_total'] * 1e3:9.3f} ms)  ({row['newton']} iterations/"
+              f"{row['accepted']} steps)  peak RSS {row['maxrss_mb']:7.1f} MiB", flush=True)
     n = np.array([r["n"] for r in rows], float)
     t = np.array([r["per_iteration"] for r in rows], float)
     big = n >= 1000

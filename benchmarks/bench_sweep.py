@@ -58,11 +58,46 @@ def _same(a: list[pf.Result], b: list[pf.Result]) -> bool:
                                           for k in x.history) for x, y in zip(a, b))
 
 
+def paper_sweep(points: int) -> None:
+    """A 2-parameter sweep of the demo scene on two worker processes (issue 13's target: 1000
+    points in under 2 minutes)."""
+    root = Path(__file__).resolve().parents[1]
+    base = pf.Scene.from_toml(str(root / "scenes" / "paper_cell_column.toml")).replace(
+        {"output.vtk": False, "output.plots": False})
+    n_v = 2 if points < 20 else 4
+    n_mu = max(1, points // n_v)
+    grid: dict[str, Any] = {"walls.friction": list(np.linspace(0.005, 0.02, n_mu)),
+                            "ram.velocity": list(np.linspace(5e-4, 2e-3, n_v))}
+    print(f"machine: {platform.node()} — {_cpu()}, {os.cpu_count()} logical CPUs, "
+          f"~{_available_cpus():.2f} CPUs available to 2 busy processes, load "
+          f"{os.getloadavg()[0]:.1f}")
+    t = time.perf_counter()
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        list(pool.map(abs, [1, 2]))
+        t_up = time.perf_counter() - t
+        t = time.perf_counter()
+        res = sweep(base, grid, executor=pool, progress=False)
+        wall = time.perf_counter() - t
+    n = len(res)
+    ok = sum(r.completed for r in res)
+    own = sum(r.runtime for r in res)
+    print(f"paper_cell_column.toml sweep: {n} points ({n_mu} friction × {n_v} speeds), 2 workers:"
+          f" {wall:.1f} s (+ {t_up:.1f} s start-up), {ok}/{n} completed, mean run "
+          f"{own / n:.3f} s; extrapolated to 1000 points: {wall / n * 1000:.0f} s")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--points", type=int, default=8, help="grid points (friction values × 2 speeds)")
     ap.add_argument("--elements", type=int, default=120)
+    ap.add_argument("--paper", type=int, default=0, metavar="N",
+                    help="instead: N points of scenes/paper_cell_column.toml over walls.friction "
+                    "× ram.velocity on 2 worker processes (in memory, no VTK/plots), timed and "
+                    "extrapolated to 1000 points")
     args = ap.parse_args()
+    if args.paper:
+        paper_sweep(args.paper)
+        return
     n_mu = max(1, args.points // 2)
     grid: dict[str, Any] = {"walls.friction": list(np.linspace(0.0, 0.3, n_mu)),
                             "ram.velocity": [1e-4, 2e-4]}

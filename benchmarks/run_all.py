@@ -110,6 +110,11 @@ def summary_table(quick: bool) -> str:
                      f"{_f(rows[0]['per_iteration'] * 1e3, '.2f')} ms at N = {rows[0]['n']}, "
                      f"{_f(rows[-1]['per_iteration'] * 1e3, '.1f')} ms at N = {rows[-1]['n']} "
                      f"| linear (1.0) |")
+        k1 = next((r for r in rows if r["n"] == 1000), None)
+        if k1 is not None:
+            lines.append(f"| 1D cost at N = 1000 | {_f(k1['per_iteration'] * 1e6, '.0f')} µs per "
+                         f"Newton iteration, {_f(k1.get('per_step_total', math.nan) * 1e6, '.0f')}"
+                         f" µs per accepted step (everything included) | ≤ 50 µs, ≤ 150 µs |")
         lines.append(f"| peak memory (RSS) at N = {rows[-1]['n']:.0e} | "
                      f"{_f(rows[-1]['maxrss_mb'], '.0f')} MiB ({_f(rows[-1]['rss_over_import_mb'], '.0f')} "
                      f"MiB over the import) | reported |")
@@ -121,6 +126,25 @@ def summary_table(quick: bool) -> str:
                          f"pressure error median {_f(b['err_p_median'], '.1e')} / max "
                          f"{_f(b['err_p_max'], '.1e')}, front {_f(b['err_xf_max'], '.1e')} L "
                          f"({b['elements']} el., {_f(b['runtime'], '.1f')} s) | – |")
+    sp = _load("bench_column_speed")
+    if sp and "friction_peer" in sp:
+        bp = sp["friction_peer"]["best_peer"]
+        lines.append(f"| column with wall friction (c·L = 2, relaxed, convex): speed-up vs MoL "
+                     f"peer at equal ram-pressure error | {_f(bp.get('min_ratio'), '.2f')}× … "
+                     f"{_f(bp.get('max_ratio'), '.2f')}× | ≥ 10× |")
+    if sp and "demo" in sp:
+        d = sp["demo"]
+        a = d.get("compiled, in memory", {})
+        b = d.get("compiled, demo outputs (history, VTK frames)", {})
+        c = d.get("numpy, in memory", {})
+        lines.append(f"| `phasefront demo` scene, simulate time (kernels loaded) | "
+                     f"{_f(a.get('wall'), '.2f')} s in memory, {_f(b.get('wall'), '.2f')} s with "
+                     f"the demo's files; numpy path {_f(c.get('wall'), '.2f')} s | ≤ 0.2 s |")
+    if sp and "compile" in sp:
+        cc = sp["compile"]
+        lines.append(f"| compiled kernels, first call | {_f(cc.get('empty cache'), '.1f')} s "
+                     f"(empty numba cache), {_f(cc.get('cache filled'), '.1f')} s (cached) "
+                     f"| reported |")
     st = _load("bench_stress_quick" if quick else "bench_stress")
     if st:
         rows = st["rows"]
@@ -146,9 +170,12 @@ def main(argv: list[str] | None = None) -> int:
     status = {}
     status["bench_maxwell.py"] = _run("bench_maxwell.py", [])
     status["bench_column.py"] = _run("bench_column.py", q)
+    status["bench_column_speed.py"] = _run("bench_column_speed.py", q)
     status["bench_plane.py"] = _run("bench_plane.py", ["--sizes", "50"] if args.quick
                                     else ["--sizes", "50", "100", "200", "--run", "50", "--paper", "100"])
     status["bench_sweep.py"] = _run("bench_sweep.py", ["--points", "4"] if args.quick else [])
+    if not args.quick:
+        status["bench_sweep.py --paper"] = _run("bench_sweep.py", ["--paper", "100"])
     status["bench_stress.py"] = _run("bench_stress.py", q)
     text = summary_table(args.quick)
     common.RESULTS.mkdir(parents=True, exist_ok=True)
