@@ -18,9 +18,12 @@ import numba
 import numpy as np
 
 from ._energy_kernel import energy_arrays, stress_point
+from ._step_kernel import advance
 from .newton import MERIT_NOISE
 
-__all__ = ["frictionless_newton", "gtsv2"]
+_NJ = dict(cache=True, nogil=True, error_model="numpy")
+
+__all__ = ["frictionless_newton", "gtsv2", "fused_step"]
 
 
 
@@ -302,3 +305,116 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
         merit, G, f, rmax, scale = mt, Gt, ft, rmt, sct
     out[:] = z
     return (0 if rmax <= tol else 5), max_iter, rmax
+
+
+@numba.njit(**_NJ)
+def _ramp(x: float) -> float:
+    zc = min(max(x, 0.0), 1.0)
+    return zc * zc * (3.0 - 2.0 * zc)
+
+
+@numba.njit(**_NJ)
+def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
+               disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
+               window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
+               kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
+               knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any) -> int:
+    """One whole frictionless step of :meth:`.model.ColumnModel.step` (history point, Newton
+    tolerance, predictor, projection, Newton with its retry from ``λ_n``, the energy budget
+    and the internal variables), for the compiled path's per-step cost. ``fp = [h, κ, η, p_f,
+    w, p_scale, newton_tol, λ_lo, λ_hi, L]``. Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
+    viscous, resistance, iterations, max|r|, Δt*]``; returns the reason code (0 converged,
+    6: a non-finite new state)."""
+    n = lam_n.shape[0]
+    h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
+                                                        fp[5], fp[6], fp[7], fp[8], fp[9])
+    # history point (BDF2 with ω = Δt/Δt_n, backward Euler on the first step)
+    lam_star = np.empty(n)
+    if bdf2 and dt_n > 0.0 and has_prev:
+        om = dt / dt_n
+        a = (1 + om) ** 2 / (1 + 2 * om)
+        b = om * om / (1 + 2 * om)
+        dt_eff = dt * (1 + om) / (1 + 2 * om)
+        for i in range(n):
+            lam_star[i] = a * lam_n[i] - b * lam_prev[i]
+    else:
+        dt_eff = dt
+        for i in range(n):
+            lam_star[i] = lam_n[i]
+    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**2)
+    tol = max(ntol, floor / p_scale)
+    # predictor
+    guess = np.empty(n)
+    moved = False
+    for i in range(n):
+        guess[i] = lam_n[i]
+    if disp:
+        for i in range(n):
+            guess[i] = lam_n[i] - (cval - d_n) / L
+        moved = True
+    if dt_n > 0 and has_prev:
+        for i in range(n):
+            guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
+        moved = True
+    if moved:
+        for i in range(n):
+            if not (guess[i] > lo and guess[i] < hi):
+                moved = False
+                for j in range(n):
+                    guess[j] = lam_n[j]
+                break
+    lower = np.zeros(n)
+    if window:
+        wd = 0.1 * (lam_L - lam_H)
+        for i in range(n):
+            lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
+    fpn = np.empty(11)
+    fpn[0], fpn[1], fpn[2], fpn[3], fpn[4], fpn[5] = h, kappa, eta, dt_eff, p_f, w
+    fpn[6], fpn[7], fpn[8], fpn[9], fpn[10] = p_scale, tol, lo, hi, cval
+    z0 = np.empty(n + 1)
+    out = np.empty(n + 1)
+    code = 1
+    its = 0
+    rmax = math.inf
+    for attempt in range(2):
+        if attempt == 1:
+            if code == 0 or not moved:
+                break
+            for i in range(n):
+                guess[i] = lam_n[i]
+        for i in range(n):
+            z0[i] = guess[i]
+        z0[n] = P_n if disp else cval
+        if disp:  # project onto the constraint, as the numpy path
+            acc = 0.0
+            msum = 0.0
+            for i in range(n):
+                acc += m[i] * (1.0 - z0[i])
+                msum += m[i]
+            shift_c = (acc - cval) / msum
+            for i in range(n):
+                z0[i] += shift_c
+        code, its, rmax = frictionless_newton(z0, out, m, kd, lam_star, shift, lam_s, lower,
+                                              fpn, disp, has_shift, has_res, max_iter, kinds,
+                                              params, factors, knots, coefs)
+    res[4] = its
+    res[5] = rmax
+    res[6] = dt_eff
+    if code != 0:
+        return code
+    for i in range(n):
+        lam[i] = out[i]
+    P = out[n] if disp else cval
+    if disp:
+        d = cval
+    else:
+        d = 0.0
+        for i in range(n):
+            d += m[i] * (1.0 - lam[i])
+    visc, resist, _, finite = advance(lam, lam_n, lam_star, dt_eff, m, h, eta, lam_s, lower,
+                                      p_f, w, has_res, lam, u, u, u, 0.0, 1.0, 1.0, True, d,
+                                      lam_s_new, lam_s_new)
+    res[0], res[1], res[2], res[3] = P, d, visc, resist
+    if not (finite and math.isfinite(P) and math.isfinite(d)):
+        return 6
+    return 0

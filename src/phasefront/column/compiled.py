@@ -9,7 +9,7 @@ Quartic, TwoParabola, Tabulated, and sums and positive scalings of them); a user
 :class:`~phasefront.energy.Custom` energy is numpy code the kernel cannot compile, so such a
 column runs on the numpy path, which evaluates φ once and φ', φ'' once per trial point,
 vectorised over the nodes. The two paths agree to rounding (``tests/unit/test_column_kernels.py``,
-``tests/verification/test_column_kernels.py``).
+``tests/verification/test_column_kernel_agreement.py``).
 
 numba is imported only when a compiled kernel is first called (``import phasefront`` loads no
 numba); the kernels are compiled on first use and cached on disk (``cache=True``).
@@ -131,16 +131,25 @@ def use_compiled(kernel: str, energy: Energy) -> EnergyTable | None:
     return table
 
 
-def _kernels() -> Any:
-    from . import _frictionless_kernel  # numba loads here, not at import
+_MODULES: dict[str, Any] = {}
 
-    return _frictionless_kernel
+
+def _module(name: str) -> Any:
+    """A kernel module, imported (and numba loaded) on first use only."""
+    mod = _MODULES.get(name)
+    if mod is None:
+        import importlib
+
+        mod = _MODULES[name] = importlib.import_module(f"{__package__}.{name}")
+    return mod
+
+
+def _kernels() -> Any:
+    return _MODULES.get("_frictionless_kernel") or _module("_frictionless_kernel")
 
 
 def _janssen() -> Any:
-    from . import _janssen_kernel  # numba loads here, not at import
-
-    return _janssen_kernel
+    return _MODULES.get("_janssen_kernel") or _module("_janssen_kernel")
 
 
 def frictionless_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Array,
@@ -196,9 +205,7 @@ def _zeros(n: int) -> Array:
 
 # -- the per-step work around the Newton solve (model methods on the compiled path) ----------
 def _steps() -> Any:
-    from . import _step_kernel  # numba loads here, not at import
-
-    return _step_kernel
+    return _MODULES.get("_step_kernel") or _module("_step_kernel")
 
 
 def max_step(model: Any, state: dict, dt: float) -> float:
@@ -294,3 +301,53 @@ def diagnostics(model: Any, state: dict) -> dict[str, float]:
         "lam_min": lmin,
         "lam_max": lmax,
     }
+
+
+def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any) -> Any:
+    """:meth:`.model.ColumnModel.step` of a frictionless column in one compiled call
+    (:func:`._frictionless_kernel.fused_step`); the same outcome as the numpy path."""
+    from ..stepping.model import StepOutcome
+
+    kern = _kernels()
+    g = model.grid
+    n = g.nodes
+    lam_n = state["lam"]
+    prev = state.get("lam_prev")
+    lam_s = state.get("lam_s")
+    has_res = lam_s is not None and model.p_f > 0.0
+    sh = model.shift
+    mx = model.mx
+    window = model.p_f > 0.0 and mx is not None
+    fp = model._fused_fp
+    lam = np.empty(n)
+    u = np.empty(n)
+    lam_s_new = np.empty(n if has_res else 1)
+    res = np.empty(7)
+    disp = control.kind == "displacement"
+    code = kern.fused_step(lam_n, prev if prev is not None else lam_n, prev is not None,
+                           float(state["dt"]), float(dt), model.order == 2, disp,
+                           float(control.value), float(state["P"]), float(state["d"]),
+                           lam_s if lam_s is not None else _zeros(n), has_res, window,
+                           mx.lam_H if mx is not None else 0.0,
+                           mx.lam_L if mx is not None else 1.0,
+                           sh if sh is not None else _zeros(n), sh is not None, g.weights,
+                           model._kd, fp, model.scene.numerics.max_newton, *model.table, lam, u,
+                           lam_s_new, res)
+    its, resid = int(res[4]), float(res[5])
+    if code != 0:
+        return StepOutcome(None, False, its, REASONS[code] if code < 6 else "nan", resid)
+    P, d, visc, resist = float(res[0]), float(res[1]), float(res[2]), float(res[3])
+    ram_work = state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"])
+    new = {
+        "t": t, "dt": dt, "lam": lam, "p": np.full(n, P), "u": u, "d": d, "P": P,
+        "lam_prev": lam_n, "u_prev": state["u"], "ram_work": ram_work,
+        "viscous_dissipation": state["viscous_dissipation"] + visc,
+        "wall_dissipation": state["wall_dissipation"],
+        "resistance_dissipation": state["resistance_dissipation"] + resist,
+        "stored_energy0": state["stored_energy0"],
+    }
+    if lam_s is not None:
+        new["lam_s"] = lam_s_new if has_res else lam_s
+    if prev is not None:
+        new["lam_prev2"] = prev
+    return StepOutcome(new, True, its, "", resid, finite=bool(np.isfinite(ram_work)))

@@ -111,6 +111,10 @@ class ColumnModel:
             self.p_scale = max(0.01 * abs(float(full.d2phi(1.0))), float(abs(full.dphi(1.0))), 1.0)
             self.lam_mid = -np.inf
             self.delta = np.inf
+        g = self.grid
+        self._fused_fp = np.array([g.h, self.kappa, self.eta, self.p_f, self.law.w,
+                                   self.p_scale, sc.numerics.newton_tol, self.domain[0],
+                                   self.domain[1], g.length])
         self.warnings: list[str] = []
         if self.mx is not None:
             self._check_physics()
@@ -246,6 +250,8 @@ class ColumnModel:
         return max(self.scene.numerics.newton_tol, floor / self.p_scale)
 
     def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
+        if self.table is not None and self.c == 0.0:
+            return compiled.frictionless_step(self, state, t, dt, control)
         g = self.grid
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
