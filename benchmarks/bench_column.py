@@ -295,14 +295,22 @@ def scaling_child(n: int, steps: int) -> dict[str, Any]:
     sc = scene_from_problem(P, n, 1e-4, max_steps=steps)
     with common.quiet():  # warm-up: load the compiled kernels from numba's cache
         pf.run(scene_from_problem(P, 50, 1e-4, max_steps=3), progress=False)
+        cpu0 = time.process_time()
         r = pf.run(sc, progress=False)
+        cpu = time.process_time() - cpu0
     it = max(r.stats["newton_iterations"], 1)
     step_time = r.profile.get("step", math.nan)
     return {"n": n, "steps": r.stats["accepted"] + r.stats["rejected"] + r.stats["failures"],
             "accepted": r.stats["accepted"], "newton": it, "step_time": step_time,
             "per_iteration": step_time / it,
             "per_step": step_time / max(r.stats["accepted"], 1),
-            "per_step_total": r.runtime / max(r.stats["accepted"], 1),
+            # the driver loop with everything in it (the run minus its setup); CPU time of
+            # the loop apportioned from the run's CPU time (the machine may be shared)
+            "per_step_total": (r.runtime - r.profile.get("setup", 0.0))
+            / max(r.stats["accepted"], 1),
+            "per_step_cpu": cpu * (r.runtime - r.profile.get("setup", 0.0))
+            / max(r.runtime, 1e-300) / max(r.stats["accepted"], 1),
+            "per_iteration_cpu": cpu * step_time / max(r.runtime, 1e-300) / it,
             "diagnostics_per_step": r.profile.get("diagnostics", 0.0) / max(r.stats["accepted"], 1),
             "setup": r.profile.get("setup", math.nan), "runtime": r.runtime,
             "maxrss_mb": common.rss_mb(), "stop_reason": r.stop_reason,
@@ -326,8 +334,8 @@ def scaling(quick: bool, repeat: int) -> dict[str, Any]:
                 raise RuntimeError(f"scaling child {n} failed: {cp.stderr[-2000:]}")
             res.append(json.loads(cp.stdout.strip().splitlines()[-1]))
         row = dict(res[-1])
-        for k in ("per_iteration", "per_step", "per_step_total", "diagnostics_per_step",
-                  "runtime"):
+        for k in ("per_iteration", "per_step", "per_step_total", "per_step_cpu",
+                  "per_iteration_cpu", "diagnostics_per_step", "runtime"):
             row[k] = float(np.median([r[k] for r in res]))
         if base_rss is None:
             cp = subprocess.run([sys.executable, "-c", "import sys; sys.path.insert(0, %r); "
@@ -339,7 +347,9 @@ def scaling(quick: bool, repeat: int) -> dict[str, Any]:
         rows.append(row)
         print(f"   N={n:8d}  per Newton iteration {row['per_iteration'] * 1e3:9.3f} ms  per step "
               f"{row['per_step'] * 1e3:9.3f} ms (everything included "
-              f"{row['per_step_total'] * 1e3:9.3f} ms)  ({row['newton']} iterations/"
+              f"{row['per_step_total'] * 1e3:9.3f} ms; CPU {row['per_step_cpu'] * 1e3:8.3f} ms"
+              f" per step, ≈{row['per_iteration_cpu'] * 1e3:8.3f} ms per iteration)  "
+              f"({row['newton']} iterations/"
               f"{row['accepted']} steps)  peak RSS {row['maxrss_mb']:7.1f} MiB", flush=True)
     n = np.array([r["n"] for r in rows], float)
     t = np.array([r["per_iteration"] for r in rows], float)

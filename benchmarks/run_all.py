@@ -114,7 +114,10 @@ def summary_table(quick: bool) -> str:
         if k1 is not None:
             lines.append(f"| 1D cost at N = 1000 | {_f(k1['per_iteration'] * 1e6, '.0f')} µs per "
                          f"Newton iteration, {_f(k1.get('per_step_total', math.nan) * 1e6, '.0f')}"
-                         f" µs per accepted step (everything included) | ≤ 50 µs, ≤ 150 µs |")
+                         f" µs per accepted step (everything included, wall clock); CPU time "
+                         f"{_f(k1.get('per_iteration_cpu', math.nan) * 1e6, '.0f')} µs / "
+                         f"{_f(k1.get('per_step_cpu', math.nan) * 1e6, '.0f')} µs "
+                         f"| ≤ 50 µs, ≤ 150 µs |")
         lines.append(f"| peak memory (RSS) at N = {rows[-1]['n']:.0e} | "
                      f"{_f(rows[-1]['maxrss_mb'], '.0f')} MiB ({_f(rows[-1]['rss_over_import_mb'], '.0f')} "
                      f"MiB over the import) | reported |")
