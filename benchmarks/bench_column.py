@@ -141,11 +141,13 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
         scenes["B"] = dict(width_cells=200.0)
     plan: dict[str, dict[str, list[tuple[int, float]]]] = {
         "A": {"phasefront": [(n, rt) for n in (50, 100, 200, 400, 800)
-                             for rt in (1e-3, 1e-4, 2e-5)],
+                             for rt in (1e-3, 1e-4, 2e-5)]
+              + [(800, 5e-6), (1600, 2e-5), (1600, 5e-6)],
               "mol_scipy": [(50, 1e-4), (100, 1e-4), (200, 1e-4), (200, 1e-5), (400, 1e-5)],
               "fipy": [(100, 1e-3), (200, 1e-3)],
               "pypde": [(100, 1e-4), (200, 1e-4)]},
-        "B": {"phasefront": [(n, rt) for n in (250, 500, 1000, 2000) for rt in (1e-3, 1e-4)],
+        "B": {"phasefront": [(n, rt) for n in (250, 500, 1000, 2000) for rt in (1e-3, 1e-4)]
+              + [(2000, 2e-5), (4000, 1e-4)],
               "mol_scipy": [(250, 1e-4), (500, 1e-4), (1000, 1e-4)],
               "fipy": [(500, 1e-3)],
               "pypde": []},

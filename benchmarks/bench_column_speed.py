@@ -96,8 +96,8 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
           f"p_bottom/p_ram at the end {h['bottom_pressure'][-1] / h['ram_pressure'][-1]:.4f}")
     c = wall_friction_coefficient(sc_ref)
     prob = FrictionProblem(RingTangent(), 0.1, 10.0, 0.0, 1e-3, c, STROKE / 1e-3, -np.inf)
-    pf_plan = ([(50, 1e-3), (100, 1e-3), (200, 1e-4), (400, 1e-4), (800, 1e-5)]
-               if not quick else [(100, 1e-3)])
+    pf_plan = ([(50, 1e-3), (100, 1e-3), (200, 1e-4), (400, 1e-4), (800, 1e-5),
+                (400, 1e-6), (800, 1e-7), (1600, 1e-7)] if not quick else [(100, 1e-3)])
     peer_plan = ([(50, 1e-4), (100, 1e-5), (200, 1e-6), (400, 1e-7), (800, 1e-8)]
                  if not quick else [(100, 1e-5)])
     rows: list[dict[str, Any]] = []
