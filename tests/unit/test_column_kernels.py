@@ -167,3 +167,42 @@ def test_a_column_in_tension_has_no_wall_friction(kernel: str) -> None:
     assert np.max(np.abs(h["bottom_pressure"][tension] - h["ram_pressure"][tension])) < 1e-6 * p_scale
     assert np.all(h["wall_dissipation"][tension] == 0.0)
     assert h["bottom_pressure"][-1] < 0.9 * h["ram_pressure"][-1]  # friction once compressed
+
+
+def test_custom_energy_is_called_once_per_newton_iteration() -> None:
+    """A Custom energy (numpy code, the numpy path) is evaluated vectorised over the nodes:
+    per Newton solve φ', φ'' once at the start and once per accepted iterate, φ once per
+    iterate (the merit at the current iterate is kept from the line search that found it).
+    Counted over 20 steps of a seeded column; measured: exactly these counts (no
+    backtracking in this scene)."""
+    q = ENERGIES["quartic"]
+    calls = {"phi": 0, "dphi": 0, "d2phi": 0}
+
+    def counted(name: str):
+        f = getattr(q, name)
+
+        def g(x):
+            calls[name] += 1
+            return f(x)
+        return g
+
+    e = Custom(counted("phi"), counted("dphi"), counted("d2phi"), domain=q.domain)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        model = ColumnModel(pf.Scene.from_dict({**STEP_SCENES["frictionless_quartic"],
+                                                "material": {"energy": e, "viscosity": 50.0,
+                                                             "capillarity": 1e-3}}))
+    assert model.table is None
+    st = model.initial_state()
+    dt, iterations = 0.05, 0
+    for k in range(20):
+        for key in calls:
+            calls[key] = 0
+        out = model.step(st, st["t"] + dt, dt, Control("displacement", st["d"] + 1e-4 * dt))
+        assert out.converged
+        its = out.iterations
+        assert calls["dphi"] == calls["d2phi"] == its + 1, (k, calls, its)
+        assert calls["phi"] <= its + 1, (k, calls, its)
+        iterations += its
+        st = out.state
+    assert iterations >= 20

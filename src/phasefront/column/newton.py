@@ -57,6 +57,7 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
     if not np.all(np.isfinite(r)):
         return NewtonResult(z, False, 0, np.inf, "nan")
     f = float(np.dot(r, r))
+    at_z: tuple[float, float] | None = None  # the merit at z, kept from the search that found z
     for it in range(1, max_iter + 1):
         if float(np.max(np.abs(r))) <= tol:
             return NewtonResult(z, True, it - 1, float(np.max(np.abs(r))), data=data)
@@ -64,11 +65,12 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
         if not np.all(np.isfinite(dz)):
             return NewtonResult(z, False, it, float(np.max(np.abs(r))), "singular")
         if merit is not None and slope is not None:
-            found = _potential_search(z, dz, data, merit, slope, evaluate, admissible)
+            found = _potential_search(z, dz, data, merit, slope, evaluate, admissible, at_z)
             if found is not None:
-                z, r, data = found
+                z, r, data, at_z = found
                 f = float(np.dot(r, r))
                 continue
+        at_z = None
         alpha = 1.0
         while True:
             trial = z + alpha * dz
@@ -105,23 +107,26 @@ def _merit(merit: Callable[[Array], Any], z: Array) -> tuple[float, float]:
 def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], Any],
                       slope: Callable[[Array, Any, Array], float],
                       evaluate: Callable[[Array], tuple[Array, Any]],
-                      admissible: Callable[[Array], bool]) -> tuple[Array, Array, Any] | None:
+                      admissible: Callable[[Array], bool],
+                      at_z: tuple[float, float] | None = None) -> tuple | None:
     """Armijo backtracking on the potential; ``None`` if ``dz`` does not descend or no step
-    within ``1/2¹⁴`` is accepted."""
+    within ``1/2¹⁴`` is accepted. ``at_z``: the merit at ``z`` if already known (the same
+    value; it saves an energy evaluation). Returns ``(trial, r, data, merit at trial)``."""
     s0 = slope(z, data, dz)
     if not (s0 < 0.0):
         return None
-    f0, scale = _merit(merit, z)
+    f0, scale = at_z if at_z is not None else _merit(merit, z)
     if -s0 <= MERIT_NOISE * scale:
         return None
     alpha = 1.0
     while alpha >= 2.0**-14:
         trial = z + alpha * dz
         if admissible(trial):
-            f = _merit(merit, trial)[0]
+            mt = _merit(merit, trial)
+            f = mt[0]
             if np.isfinite(f) and f <= f0 + 1e-4 * alpha * s0:
                 r, data_t = evaluate(trial)
                 if np.all(np.isfinite(r)):
-                    return trial, r, data_t
+                    return trial, r, data_t, mt
         alpha *= 0.5
     return None

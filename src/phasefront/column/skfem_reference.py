@@ -82,6 +82,7 @@ class SkfemColumnModel(ColumnModel):
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        self.table = None  # the reference: numpy everywhere, no compiled kernels
         if self.c != 0.0:
             raise SceneError("numerics.method", "the skfem reference solves frictionless columns "
                              "only; use method = 'banded' with walls.friction > 0")
