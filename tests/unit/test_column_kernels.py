@@ -206,3 +206,17 @@ def test_custom_energy_is_called_once_per_newton_iteration() -> None:
         iterations += its
         st = out.state
     assert iterations >= 20
+
+
+def test_numba_is_imported_on_first_use_only() -> None:
+    """``import phasefront`` and building a column (compiled path selected) load no numba; the
+    first compiled step does."""
+    import subprocess
+    import sys
+
+    code = ("import sys, warnings; warnings.simplefilter('ignore'); import phasefront as pf; "
+            "from phasefront.column import ColumnModel; "
+            "m = ColumnModel(pf.Scene.from_dict({'geometry': {'elements': 20}})); "
+            "print('numba' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
