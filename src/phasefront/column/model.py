@@ -4,14 +4,17 @@ Governing equations, reference coordinate ``X ∈ [0, L]`` (``X = 0`` the ram fa
 
 - stress ``s = φ'(λ) + η λ_t − κ λ_XX`` (minus the friction resistance ``p_f`` while
   compacting, when the energy's friction term is treated as dissipation), pressure ``p = −s``;
-- equilibrium ``p_X = −c λ p sgn(u_t)`` (Janssen wall friction, ``c = μ K P/A``; 0 without);
+- equilibrium ``p_X = −c λ p⁺ sgn(u_t)`` (Janssen wall friction, ``c = μ K P/A``; 0 without;
+  ``p⁺`` the compressive part of ``p``: walls push, never pull, :func:`.janssen.compressive`);
 - ``u(0) = d(t)`` or ``p(0) = P(t)`` at the ram, ``u(L) = 0``, ``λ_X = 0`` at both ends.
 
 Discretisation: P1 elements in λ with nodal quadrature. Without wall friction the pressure is
 uniform and each Newton iteration solves a tridiagonal system with the ram pressure as a border
 unknown (:mod:`.frictionless`); with friction the pressure and displacement are nodal unknowns
-of a banded system (:mod:`.janssen`). Both are hand-vectorised; :mod:`.skfem_reference`
-assembles the same equations with scikit-fem as the reference they are tested against.
+of a banded system (:mod:`.janssen`). Both are hand-vectorised numpy, the reference
+implementation; :mod:`.compiled` selects their compiled (numba) twins (``numerics.kernel``),
+which agree with them to rounding; :mod:`.skfem_reference` assembles the same equations with
+scikit-fem as the reference they are tested against.
 """
 
 from __future__ import annotations
