@@ -40,6 +40,79 @@ def _count_below(diag: Any, off: Any, sigma: float) -> int:
 
 
 @numba.njit(**_NJ)
+def _newton_from_below(diag: Any, off: Any, x: float) -> tuple[float, bool]:
+    """One Newton step on ``det(T − x I)`` from below the smallest eigenvalue:
+    ``x + 1/Σ_j 1/(λ_j − x)``, the trace from the LDLᵀ pivots ``q_i`` and their derivatives
+    (O(N)); ``ok`` False when ``x`` is not below every eigenvalue (a pivot ≤ 0)."""
+    n = diag.shape[0]
+    q = diag[0] - x
+    dq = -1.0
+    if not q > 0.0:
+        return x, False
+    tr = -dq / q
+    for i in range(1, n):
+        b2 = off[i - 1] * off[i - 1]
+        qn = diag[i] - x - b2 / q
+        dqn = -1.0 + b2 * dq / (q * q)
+        q, dq = qn, dqn
+        if not q > 0.0:
+            return x, False
+        tr += -dq / q
+    return x + 1.0 / tr, True
+
+
+@numba.njit(**_NJ)
+def _smallest_eigenvalue(diag: Any, off: Any, lo: float, hi: float) -> float:
+    """Smallest eigenvalue ``μ`` of the symmetric tridiagonal ``(diag, off)``, given ``lo``
+    below every eigenvalue and ``hi`` above ``μ``, to full precision (4·10⁻¹⁶ relative).
+
+    Bisection with Sturm counts until ``(lo, hi]`` holds ``μ`` alone and is 16× narrower than
+    at that moment, then Newton from below on the characteristic polynomial (its roots are
+    real, so the iterates increase monotonically to ``μ``, quadratically near it; the trace of
+    ``(T − x)⁻¹`` from the LDLᵀ pivots, O(N)); when rounding puts an iterate at ``μ`` or
+    Newton is slow, bisection finishes on the last bracket."""
+    count = _count_below(diag, off, hi)
+    extra = -1
+    for _ in range(200):
+        if count == 1:
+            extra += 1
+            if extra >= 4:
+                break
+        mid = 0.5 * (lo + hi)
+        if not (lo < mid < hi) or hi - lo <= 4e-16 * max(abs(lo), abs(hi)):
+            return 0.5 * (lo + hi)
+        c = _count_below(diag, off, mid)
+        if c >= 1:
+            hi = mid
+            count = c
+        else:
+            lo = mid
+    x = lo
+    for _ in range(30):
+        xn, ok = _newton_from_below(diag, off, x)
+        if not ok:  # x is (numerically) not below μ: μ ∈ (lo, x]
+            hi = min(hi, x)
+            break
+        lo = x
+        if not xn > x:
+            return x
+        if xn >= hi:
+            break
+        if xn - x <= 2e-16 * abs(xn):
+            return xn
+        x = xn
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if not (lo < mid < hi) or hi - lo <= 4e-16 * max(abs(lo), abs(hi)):
+            break
+        if _count_below(diag, off, mid) >= 1:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+@numba.njit(**_NJ)
 def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float, dt: float,
                    f: float, kinds: Any, params: Any, factors: Any, knots: Any,
                    coefs: Any) -> float:
@@ -77,16 +150,7 @@ def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float
         if i < n - 1:
             r += abs(off[i])
         lo = min(lo, diag[i] - r)
-    hi = sigma
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi or hi - lo <= 4e-16 * max(abs(lo), abs(hi)):
-            break
-        if _count_below(diag, off, mid) >= 1:
-            hi = mid
-        else:
-            lo = mid
-    mu = 0.5 * (lo + hi)
+    mu = _smallest_eigenvalue(diag, off, lo, sigma)
     if mu >= 0.0:
         return np.inf
     return 0.8 * eta / (-mu) * f
