@@ -4,11 +4,11 @@ Imported only by the compiled column path (:mod:`.compiled`): this module import
 top so its functions are cached on disk (``cache=True``). Each function mirrors, operation for
 operation, the numpy reference it is named after, so both paths agree to rounding:
 
-- :func:`energy_point` — ``(φ, φ', φ'')`` of an energy flattened into a term table by
-  :func:`phasefront.column.compiled.energy_table` (``Σ_k a_k φ_k``; kinds below);
+- :func:`energy_arrays` — ``(φ, φ', φ'')`` over the nodes of an energy flattened into a term
+  table by :func:`phasefront.column.compiled.energy_table` (``Σ_k a_k φ_k``; kinds below);
 - :func:`rounded_clip_point` — :func:`phasefront.column.local.rounded_clip`;
-- :func:`stress_point` / :func:`potential_point` — :meth:`.local.LocalLaw.stress` and
-  :meth:`~.local.LocalLaw.potential` at one node.
+- :func:`stress_point` — :meth:`.local.LocalLaw.stress` and :meth:`~.local.LocalLaw.potential`
+  at one node.
 
 Term kinds and their parameters ``params[k, :]``:
 ``0`` RingTangent (E_t, λ_c); ``1`` BucklingRelaxation (W_b, λ_b, w_b); ``2`` FrictionWork
@@ -23,8 +23,7 @@ from typing import Any
 
 import numba
 
-__all__ = ["energy_point", "rounded_clip_point", "stress_point", "potential_point",
-           "energy_arrays"]
+__all__ = ["energy_arrays", "rounded_clip_point", "clip_between_point", "stress_point"]
 
 _B = 0.05  # as phasefront.column.local._B
 
@@ -109,25 +108,6 @@ def _term_point(kind: int, params: Any, k: int, x: float, knots: Any,
         return phi, w * g1 + (1 - w) * g2, w * EL + (1 - w) * EH + dw * (g1 - g2)
     # 5: spline
     return _spline_point(x, int(p0), int(p1), knots, coefs)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def energy_point(x: float, kinds: Any, params: Any, factors: Any, knots: Any,
-                 coefs: Any) -> tuple[float, float, float]:
-    """``(φ, φ', φ'')`` at stretch ``x`` of the energy ``Σ_k factors[k] φ_k``."""
-    phi, d1, d2 = _term_point(kinds[0], params, 0, x, knots, coefs)
-    f = factors[0]
-    if f != 1.0:
-        phi, d1, d2 = f * phi, f * d1, f * d2
-    for k in range(1, kinds.shape[0]):
-        a, b, c = _term_point(kinds[k], params, k, x, knots, coefs)
-        f = factors[k]
-        if f != 1.0:
-            a, b, c = f * a, f * b, f * c
-        phi = phi + a
-        d1 = d1 + b
-        d2 = d2 + c
-    return phi, d1, d2
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -226,9 +206,3 @@ def stress_point(x: float, phi: float, d1: float, d2: float, x_n: float, shift: 
         ds = ds + (p_f / w) * dg
         pi = pi + p_f * w * G
     return pi, s, ds
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def resistance_point(x: float, lam_s: float, lower: float, p_f: float, w: float) -> float:
-    """Mobilised resistance ``r = p_f g_b(x)`` (:meth:`.local.LocalLaw.resistance`)."""
-    return p_f * clip_between_point((lam_s - x) / w, lower)[1]
