@@ -4,14 +4,17 @@ Governing equations, reference coordinate ``X ∈ [0, L]`` (``X = 0`` the ram fa
 
 - stress ``s = φ'(λ) + η λ_t − κ λ_XX`` (minus the friction resistance ``p_f`` while
   compacting, when the energy's friction term is treated as dissipation), pressure ``p = −s``;
-- equilibrium ``p_X = −c λ p sgn(u_t)`` (Janssen wall friction, ``c = μ K P/A``; 0 without);
+- equilibrium ``p_X = −c λ p⁺ sgn(u_t)`` (Janssen wall friction, ``c = μ K P/A``; 0 without;
+  ``p⁺`` the compressive part of ``p``: walls push, never pull, :func:`.janssen.compressive`);
 - ``u(0) = d(t)`` or ``p(0) = P(t)`` at the ram, ``u(L) = 0``, ``λ_X = 0`` at both ends.
 
 Discretisation: P1 elements in λ with nodal quadrature. Without wall friction the pressure is
 uniform and each Newton iteration solves a tridiagonal system with the ram pressure as a border
 unknown (:mod:`.frictionless`); with friction the pressure and displacement are nodal unknowns
-of a banded system (:mod:`.janssen`). Both are hand-vectorised; :mod:`.skfem_reference`
-assembles the same equations with scikit-fem as the reference they are tested against.
+of a banded system (:mod:`.janssen`). Both are hand-vectorised numpy, the reference
+implementation; :mod:`.compiled` selects their compiled (numba) twins (``numerics.kernel``),
+which agree with them to rounding; :mod:`.skfem_reference` assembles the same equations with
+scikit-fem as the reference they are tested against.
 """
 
 from __future__ import annotations
@@ -29,14 +32,18 @@ from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
+from . import compiled
+from .compiled import REASONS, use_compiled
 from .frictionless import solve_frictionless_step
 from .grid import Grid
-from .janssen import solve_janssen_step
-from .local import LocalLaw
+from .janssen import PUSH_SCALE, solve_janssen_step, wall_friction, wall_sign
+from .local import LocalLaw, rearrangement_window
+from .newton import NewtonResult
 
 __all__ = ["ColumnModel", "wall_friction_coefficient", "interface_width"]
 
 Array = NDArray[np.float64]
+_EPS = float(np.finfo(float).eps)
 
 
 def wall_friction_coefficient(scene: Scene) -> float:
@@ -95,6 +102,9 @@ class ColumnModel:
             shift = het.amplitude * random_field(self.grid.X, ell, het.seed)
         self.shift = shift
         self.law = LocalLaw(stored, shift, self.eta, self.p_f, sc.numerics.resistance_stretch)
+        #: the compiled path's energy table (``None``: numpy path; see :mod:`.compiled`)
+        self.table = use_compiled(sc.numerics.kernel, stored)
+        self._kd = self.kappa * self.grid.stiffness_diagonal
         self.slip = sc.numerics.slip(self.p_f > 0.0) * sc.geometry.height
         if self.mx is not None:
             self.p_scale = max(abs(self.mx.p_t), self.mx.p_spinodal_L - self.mx.p_t)
@@ -104,6 +114,10 @@ class ColumnModel:
             self.p_scale = max(0.01 * abs(float(full.d2phi(1.0))), float(abs(full.dphi(1.0))), 1.0)
             self.lam_mid = -np.inf
             self.delta = np.inf
+        g = self.grid
+        self._fused_fp = np.array([g.h, self.kappa, self.eta, self.p_f, self.law.w,
+                                   self.p_scale, sc.numerics.newton_tol, self.domain[0],
+                                   self.domain[1], g.length])
         self.warnings: list[str] = []
         if self.mx is not None:
             self._check_physics()
@@ -202,6 +216,8 @@ class ColumnModel:
         eigenvalue, O(N)). This is physics.md §7's bound ``η/Δt > max(−φ'')`` sharpened by the
         capillary term; it binds only while something transforms. ``inf`` when nothing does.
         """
+        if self.table is not None:
+            return compiled.max_step(self, state, dt)
         lam = state["lam"]
         d2_min = float(np.min(self.stored.d2phi(lam)))
         if d2_min >= 0.0:
@@ -228,8 +244,6 @@ class ColumnModel:
         """Lower bound ``b = −χ(λ_n)`` of the friction resistance (see :mod:`.local`)."""
         if self.p_f == 0.0 or self.mx is None:
             return 0.0
-        from .local import rearrangement_window
-
         return -rearrangement_window(lam_n, self.mx.lam_H, self.mx.lam_L)
 
     def newton_tolerance(self, dt_eff: float) -> float:
@@ -238,10 +252,12 @@ class ColumnModel:
         Evaluating ``η (λ − λ*)/Δt`` and ``κ K λ`` loses ``ε (η/Δt + 4κ/h²)`` Pa to rounding; a
         tolerance below that cannot be met however good the iterate (tiny ``Δt``).
         """
-        floor = 64.0 * np.finfo(float).eps * (self.eta / dt_eff + 4.0 * self.kappa / self.grid.h**2)
+        floor = 64.0 * _EPS * (self.eta / dt_eff + 4.0 * self.kappa / self.grid.h**2)
         return max(self.scene.numerics.newton_tol, floor / self.p_scale)
 
     def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
+        if self.table is not None and self.c == 0.0:
+            return compiled.frictionless_step(self, state, t, dt, control)
         g = self.grid
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
@@ -257,19 +273,20 @@ class ColumnModel:
         lower = self.resistance_lower(lam_n)
         if self.c == 0.0:
             lam_s = state.get("lam_s")
-            res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess_lam,
-                                          state["P"], dt_eff, control, self.p_scale, tol, max_it,
-                                          self.domain, lower)
+            res = self._frictionless(lam_star, lam_s, guess_lam, state["P"], dt_eff, control,
+                                     tol, max_it, lower)
             if not res.converged and guess_lam is not lam_n:
-                res = solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, lam_n,
-                                              state["P"], dt_eff, control, self.p_scale, tol,
-                                              max_it, self.domain, lower)
+                res = self._frictionless(lam_star, lam_s, lam_n, state["P"], dt_eff, control,
+                                         tol, max_it, lower)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam = res.z[: g.nodes]
             P = float(res.z[g.nodes]) if control.kind == "displacement" else control.value
             d = g.integral(1.0 - lam) if control.kind == "pressure" else control.value
             p = np.full(g.nodes, P)
+            if self.table is not None:
+                return self._advance_compiled(state, t, dt, lam, p, None, d, P, lam_star,
+                                              dt_eff, lower, res)
             u = d + g.cumulative(lam - 1.0)
         else:
             d_guess = control.value if control.kind == "displacement" else state["d"]
@@ -277,22 +294,75 @@ class ColumnModel:
                      "u": d_guess + g.cumulative(guess_lam - 1.0)}
             hist = {"lam": lam_star, "u_w": state["u_w"], "lam_s": state.get("lam_s"),
                     "lower": lower}
-            res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
-                                     dt_eff, control, self.p_scale, tol, max_it, self.domain)
+            res = self._janssen(hist, guess, dt_eff, control, tol, max_it)
             if not res.converged and guess_lam is not lam_n:
                 guess = {"lam": lam_n, "p": state["p"], "u": state["u"]}
-                res = solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
-                                         dt_eff, control, self.p_scale, tol, max_it, self.domain)
+                res = self._janssen(hist, guess, dt_eff, control, tol, max_it)
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
             P, d = float(p[0]), float(u[0])
+            if self.table is not None:
+                return self._advance_compiled(state, t, dt, lam, p, u, d, P, lam_star, dt_eff,
+                                              lower, res)
         new = self._advance(state, t, dt, lam, p, u, d, P)
         return StepOutcome(new, True, res.iterations, "", res.residual)
 
+    def _frictionless(self, lam_star: Array, lam_s: Array | None, guess: Array, P_guess: float,
+                      dt_eff: float, control: Control, tol: float, max_it: int,
+                      lower: Array | float) -> NewtonResult:
+        """One frictionless Newton solve on the selected path (numpy or compiled)."""
+        g = self.grid
+        if self.table is None:
+            return solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess,
+                                           P_guess, dt_eff, control, self.p_scale, tol, max_it,
+                                           self.domain, lower)
+        n, m = g.nodes, g.weights
+        displacement = control.kind == "displacement"
+        z0 = np.empty(n + 1)
+        z0[:n] = guess
+        z0[n] = P_guess if displacement else control.value
+        if displacement:  # project onto the constraint, as the numpy path
+            z0[:n] += (np.dot(m, 1.0 - z0[:n]) - control.value) / np.sum(m)
+        fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
+                       tol, self.domain[0], self.domain[1], control.value])
+        z, code, its, r = compiled.frictionless_newton(self.table, z0, m, self._kd, lam_star,
+                                              self.shift, lam_s, lower, fp, displacement,
+                                              max_it)
+        return NewtonResult(z, code == 0, its, r, REASONS[code])
+
+    def _janssen(self, hist: dict, guess: dict, dt_eff: float, control: Control, tol: float,
+                 max_it: int) -> NewtonResult:
+        """One Newton solve with wall friction on the selected path (numpy or compiled)."""
+        g = self.grid
+        if self.table is None:
+            return solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
+                                      dt_eff, control, self.p_scale, tol, max_it, self.domain)
+        n = g.nodes
+        z0 = np.empty(3 * n)
+        z0[0::3], z0[1::3], z0[2::3] = guess["lam"], guess["p"], guess["u"]
+        fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
+                       tol, self.domain[0], self.domain[1], control.value, self.c, self.slip,
+                       PUSH_SCALE * self.p_scale])
+        z, code, its, r = compiled.janssen_newton(self.table, z0, g.weights, self._kd, hist["lam"],
+                                         self.shift, hist["lam_s"], hist["lower"], hist["u_w"],
+                                         fp, control.kind == "displacement", max_it)
+        return NewtonResult(z, code == 0, its, r, REASONS[code])
+
+    def _advance_compiled(self, state: State, t: float, dt: float, lam: Array, p: Array,
+                          u: Array | None, d: float, P: float, lam_star: Array, dt_eff: float,
+                          lower: Array | float, res: NewtonResult) -> StepOutcome:
+        """The step's outcome on the compiled path (the new state checked finite there)."""
+        new = compiled.advance(self, state, t, dt, lam, p, u, d, P, lam_star, dt_eff, lower)
+        if new is None:
+            return StepOutcome(None, False, res.iterations, "nan", res.residual)
+        return StepOutcome(new, True, res.iterations, "", res.residual, finite=True)
+
     def _advance(self, state: State, t: float, dt: float, lam: Array, p: Array, u: Array,
                  d: float, P: float) -> State:
-        """New state with the energy-budget accumulators updated over the step."""
+        """New state with the energy-budget accumulators updated over the step (the ram work
+        ``∫ P dd`` by the trapezoidal rule, second order in Δt; the dissipations from the
+        step's end values)."""
         g = self.grid
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
@@ -302,14 +372,13 @@ class ColumnModel:
         resist = g.integral(self.law.resistance(lam, lam_s, lower) * (lam_n - lam))
         wall = 0.0
         if self.c > 0.0:
-            from .janssen import wall_sign
-
             q, _ = wall_sign(u, state["u_w"], self.slip)
-            wall = g.integral(self.c * lam * p * q * (u - state["u"]))
+            f = wall_friction(lam, p, q, PUSH_SCALE * self.p_scale)
+            wall = g.integral(self.c * f * (u - state["u"]))
         new: State = {
             "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
             "lam_prev": lam_n, "u_prev": state["u"],
-            "ram_work": state["ram_work"] + P * (d - state["d"]),
+            "ram_work": state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"]),
             "viscous_dissipation": state["viscous_dissipation"] + visc,
             "wall_dissipation": state["wall_dissipation"] + wall,
             "resistance_dissipation": state["resistance_dissipation"] + resist,
@@ -318,8 +387,6 @@ class ColumnModel:
         if lam_s is not None:
             new["lam_s"] = self.law.slider_update(lam, lam_s, lower)
         if "u_w" in state:
-            from .janssen import wall_sign
-
             new["u_w"] = u - self.slip * wall_sign(u, state["u_w"], self.slip)[0]
         if "lam_prev" in state:
             new["lam_prev2"] = state["lam_prev"]
@@ -329,10 +396,14 @@ class ColumnModel:
         """Local time error of the step in λ over the nodes (``numerics.error_norm``: max or
         the weighted rms), by Milne's device (:mod:`phasefront.stepping.time_error`): backward
         Euler from the last two states, BDF2 from the last three. 0 for the first step."""
+        if self.table is not None:
+            return compiled.error_estimate(self, new, old, older)
         return step_error(new, old, older, "lam", self.order, self.scene.numerics.error_norm,
                           self.grid.weights)
 
     def diagnostics(self, state: State) -> dict[str, float]:
+        if self.table is not None:
+            return compiled.diagnostics(self, state)
         from ..diagnostics.front import front_crossings, h_fraction
 
         g = self.grid

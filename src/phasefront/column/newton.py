@@ -9,6 +9,10 @@ potential (the incremental potential Π of a frictionless step), ``merit(z)`` an
 of φ); otherwise, or when the direction does not descend, the search is on ``|r|²`` with a
 watchdog. A trial point that is inadmissible (outside the energy's domain, non-finite) or
 fails the Armijo test is halved, down to ``1/2¹⁴``; failure is *reported*, never raised.
+``merit`` may return ``(Π, S)`` with ``S`` the sum of the magnitudes of Π's terms: the search on
+Π is then skipped when the decrease it predicts, ``|Π'·dz|``, is below ``10⁻¹² S`` — there the
+Armijo test compares rounding noise (near convergence, where the full step then passes the
+``|r|²`` test at once instead of being halved 14 times).
 """
 
 from __future__ import annotations
@@ -20,7 +24,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["NewtonResult", "newton"]
+__all__ = ["NewtonResult", "newton", "MERIT_NOISE"]
+
+#: Relative rounding level of the merit below which its Armijo test is not trusted.
+MERIT_NOISE = 1e-12
 
 Array = NDArray[np.float64]
 
@@ -39,7 +46,8 @@ class NewtonResult:
 
 def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
            direction: Callable[[Array, Any], Array], admissible: Callable[[Array], bool],
-           tol: float, max_iter: int, merit: Callable[[Array], float] | None = None,
+           tol: float, max_iter: int,
+           merit: Callable[[Array], float | tuple[float, float]] | None = None,
            slope: Callable[[Array, Any, Array], float] | None = None) -> NewtonResult:
     """Solve ``r(z) = 0`` from ``z0`` (see module docstring)."""
     z = z0
@@ -49,6 +57,7 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
     if not np.all(np.isfinite(r)):
         return NewtonResult(z, False, 0, np.inf, "nan")
     f = float(np.dot(r, r))
+    at_z: tuple[float, float] | None = None  # the merit at z, kept from the search that found z
     for it in range(1, max_iter + 1):
         if float(np.max(np.abs(r))) <= tol:
             return NewtonResult(z, True, it - 1, float(np.max(np.abs(r))), data=data)
@@ -56,11 +65,12 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
         if not np.all(np.isfinite(dz)):
             return NewtonResult(z, False, it, float(np.max(np.abs(r))), "singular")
         if merit is not None and slope is not None:
-            found = _potential_search(z, dz, data, merit, slope, evaluate, admissible)
+            found = _potential_search(z, dz, data, merit, slope, evaluate, admissible, at_z)
             if found is not None:
-                z, r, data = found
+                z, r, data, at_z = found
                 f = float(np.dot(r, r))
                 continue
+        at_z = None
         alpha = 1.0
         while True:
             trial = z + alpha * dz
@@ -89,24 +99,34 @@ def newton(z0: Array, evaluate: Callable[[Array], tuple[Array, Any]],
     return NewtonResult(z, res <= tol, max_iter, res, "" if res <= tol else "newton", data)
 
 
-def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], float],
+def _merit(merit: Callable[[Array], Any], z: Array) -> tuple[float, float]:
+    v = merit(z)
+    return (float(v[0]), float(v[1])) if isinstance(v, tuple) else (float(v), 0.0)
+
+
+def _potential_search(z: Array, dz: Array, data: Any, merit: Callable[[Array], Any],
                       slope: Callable[[Array, Any, Array], float],
                       evaluate: Callable[[Array], tuple[Array, Any]],
-                      admissible: Callable[[Array], bool]) -> tuple[Array, Array, Any] | None:
+                      admissible: Callable[[Array], bool],
+                      at_z: tuple[float, float] | None = None) -> tuple | None:
     """Armijo backtracking on the potential; ``None`` if ``dz`` does not descend or no step
-    within ``1/2¹⁴`` is accepted."""
+    within ``1/2¹⁴`` is accepted. ``at_z``: the merit at ``z`` if already known (the same
+    value; it saves an energy evaluation). Returns ``(trial, r, data, merit at trial)``."""
     s0 = slope(z, data, dz)
     if not (s0 < 0.0):
         return None
-    f0 = merit(z)
+    f0, scale = at_z if at_z is not None else _merit(merit, z)
+    if -s0 <= MERIT_NOISE * scale:
+        return None
     alpha = 1.0
     while alpha >= 2.0**-14:
         trial = z + alpha * dz
         if admissible(trial):
-            f = merit(trial)
+            mt = _merit(merit, trial)
+            f = mt[0]
             if np.isfinite(f) and f <= f0 + 1e-4 * alpha * s0:
                 r, data_t = evaluate(trial)
                 if np.all(np.isfinite(r)):
-                    return trial, r, data_t
+                    return trial, r, data_t, mt
         alpha *= 0.5
     return None

@@ -1,0 +1,353 @@
+"""The column's compiled path (numba): selection, the energy's term table, step wrappers.
+
+``numerics.kernel`` chooses between the numpy reference implementation (:mod:`.frictionless`,
+:mod:`.janssen`, :mod:`.newton`) and compiled twins of the same algorithms
+(:mod:`._frictionless_kernel`, :mod:`._janssen_kernel`, with the energy evaluated inside the
+kernel by :mod:`._energy_kernel`). ``"auto"`` takes the compiled path when numba is installed
+and the stored energy is built in (RingTangent, BucklingRelaxation, FrictionWork, RingBuckling,
+Quartic, TwoParabola, Tabulated, and sums and positive scalings of them); a user's
+:class:`~phasefront.energy.Custom` energy is numpy code the kernel cannot compile, so such a
+column runs on the numpy path, which evaluates φ once and φ', φ'' once per trial point,
+vectorised over the nodes. The two paths agree to rounding (``tests/unit/test_column_kernels.py``,
+``tests/verification/test_column_kernel_agreement.py``).
+
+numba is imported only when a compiled kernel is first called (``import phasefront`` loads no
+numba); the kernels are compiled on first use and cached on disk (``cache=True``).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..energy import Energy
+from ..energy.base import Scaled, Sum
+from ..errors import SceneError
+from .janssen import PUSH_SCALE
+
+__all__ = ["available", "energy_table", "use_compiled", "EnergyTable", "REASONS"]
+
+#: failure reasons of the compiled Newton solves, by code (0 = converged)
+REASONS = ("", "domain", "nan", "singular", "line_search", "newton")
+
+Array = NDArray[np.float64]
+#: (kinds, params, factors, knots, coefs) — see :mod:`._energy_kernel`
+EnergyTable = tuple[NDArray[np.int64], Array, Array, Array, Array]
+
+
+@lru_cache(maxsize=1)
+def available() -> bool:
+    """Whether numba is installed (without importing it)."""
+    return importlib.util.find_spec("numba") is not None
+
+
+def _terms(energy: Energy, factor: float, out: list, splines: list) -> bool:
+    """Append ``(kind, params, factor)`` of ``energy``'s terms; False if one is not built in."""
+    from ..energy import Quartic, Tabulated, TwoParabola
+    from ..energy.ring import BucklingRelaxation, FrictionWork, RingBuckling, RingTangent
+
+    if energy.batch_shape != ():
+        return False
+    if isinstance(energy, Sum):
+        return all(_terms(t, factor, out, splines) for t in energy.terms)
+    if isinstance(energy, Scaled):
+        return _terms(energy.base, factor * float(energy.factor), out, splines)
+    f = float
+    if type(energy) is RingBuckling:
+        return all(_terms(t, factor, out, splines)
+                   for t in (energy.tangent, energy.buckling, energy.friction))
+    if type(energy) is RingTangent:
+        out.append((0, [f(energy.E_t), f(energy.lam_c)], factor))
+    elif type(energy) is BucklingRelaxation:
+        out.append((1, [f(energy.W_b), f(energy.lam_b), f(energy.w_b)], factor))
+    elif type(energy) is FrictionWork:
+        out.append((2, [f(energy.p_f)], factor))
+    elif type(energy) is Quartic:
+        out.append((3, [f(energy.k), f(energy.l1), f(energy.l2), f(energy.m), f(energy.q)],
+                    factor))
+    elif type(energy) is TwoParabola:
+        EH = energy.modulus if energy.modulus_H is None else energy.modulus_H
+        out.append((4, [f(energy.a), f(energy.b), f(energy.c), f(energy.modulus), f(EH),
+                        f(energy.smoothing)], factor))
+    elif type(energy) is Tabulated:
+        k0 = sum(len(s[0]) for s in splines)
+        splines.append((energy._spline.x, energy._spline.c, energy._d1.c, energy._d2.c))
+        out.append((5, [float(k0), float(energy._spline.x.size)], factor))
+    else:
+        return False
+    return True
+
+
+def energy_table(energy: Energy) -> EnergyTable | None:
+    """The term table of a built-in energy for the compiled kernels; ``None`` if some term is
+    not built in (e.g. :class:`~phasefront.energy.Custom`) or the energy is a batch."""
+    terms: list = []
+    splines: list = []
+    if not _terms(energy, 1.0, terms, splines):
+        return None
+    kinds = np.array([t[0] for t in terms], dtype=np.int64)
+    params = np.zeros((len(terms), 6))
+    for i, t in enumerate(terms):
+        params[i, :len(t[1])] = t[1]
+    factors = np.array([t[2] for t in terms], dtype=np.float64)
+    nk = sum(len(s[0]) for s in splines)
+    knots = np.zeros(max(nk, 1))
+    coefs = np.zeros((max(nk, 1), 12))
+    k0 = 0
+    for x, c0, c1, c2 in splines:
+        knots[k0:k0 + x.size] = x
+        coefs[k0:k0 + x.size - 1, 0:4] = c0.T
+        coefs[k0:k0 + x.size - 1, 4:7] = c1.T
+        coefs[k0:k0 + x.size - 1, 8:10] = c2.T
+        k0 += x.size
+    return kinds, params, factors, knots, coefs
+
+
+def use_compiled(kernel: str, energy: Energy) -> EnergyTable | None:
+    """The energy table when ``numerics.kernel`` selects the compiled path, else ``None``.
+
+    Raises
+    ------
+    SceneError
+        ``numerics.kernel = "compiled"`` without numba or with an energy the kernel cannot
+        compile.
+    """
+    if kernel == "numpy":
+        return None
+    if not available():
+        if kernel == "compiled":
+            raise SceneError("numerics.kernel", "'compiled' needs numba (pip install numba); "
+                             "use 'auto' or 'numpy'")
+        return None
+    table = energy_table(energy)
+    if table is None and kernel == "compiled":
+        raise SceneError("numerics.kernel", f"'compiled' needs a built-in energy; "
+                         f"{type(energy).__name__} is numpy code the kernel cannot compile "
+                         "(use 'auto' or 'numpy')")
+    return table
+
+
+_MODULES: dict[str, Any] = {}
+
+
+def _module(name: str) -> Any:
+    """A kernel module, imported (and numba loaded) on first use only."""
+    mod = _MODULES.get(name)
+    if mod is None:
+        import importlib
+
+        mod = _MODULES[name] = importlib.import_module(f"{__package__}.{name}")
+    return mod
+
+
+def _kernels() -> Any:
+    return _MODULES.get("_frictionless_kernel") or _module("_frictionless_kernel")
+
+
+def _janssen() -> Any:
+    return _MODULES.get("_janssen_kernel") or _module("_janssen_kernel")
+
+
+def frictionless_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Array,
+                        shift: Array | None, lam_s: Array | None, lower: Array | float,
+                        fp: Array, displacement: bool, max_iter: int) -> tuple[Array, int, int, float]:
+    """Call the compiled frictionless Newton solve; ``(z, reason code, iterations, max|r|)``."""
+    kern = _kernels()
+    n = m.size
+    sh = shift if shift is not None else _zeros(n)
+    ls = lam_s if lam_s is not None else _zeros(n)
+    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
+    out = np.empty_like(z0)
+    code, its, res = kern.frictionless_newton(z0, out, m, kd, lam_n, sh, ls, lw, fp,
+                                              displacement, shift is not None,
+                                              lam_s is not None and fp[4] > 0.0, max_iter,
+                                              *table)
+    return out, code, its, res
+
+
+def janssen_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Array,
+                   shift: Array | None, lam_s: Array | None, lower: Array | float, u_w: Array,
+                   fp: Array, displacement: bool, max_iter: int) -> tuple[Array, int, int, float]:
+    """Call the compiled Newton solve with wall friction; ``(z, reason code, iterations,
+    max|r|)``."""
+    kern = _janssen()
+    n = m.size
+    sh = shift if shift is not None else _zeros(n)
+    ls = lam_s if lam_s is not None else _zeros(n)
+    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
+    out = np.empty_like(z0)
+    code, its, res = kern.janssen_newton(z0, out, m, kd, lam_n, sh, ls, lw, u_w, fp,
+                                         displacement, shift is not None,
+                                         lam_s is not None and fp[4] > 0.0, max_iter, *table)
+    return out, code, its, res
+
+
+_CONST: dict[tuple[int, float], Array] = {}
+
+
+def _full(n: int, value: float) -> Array:
+    """A cached array of ``n`` times ``value``, only ever passed as a kernel *input*."""
+    z = _CONST.get((n, value))
+    if z is None:
+        if len(_CONST) > 64:
+            _CONST.clear()
+        z = _CONST[(n, value)] = np.full(n, value)
+    return z
+
+
+def _zeros(n: int) -> Array:
+    return _full(n, 0.0)
+
+
+# -- the per-step work around the Newton solve (model methods on the compiled path) ----------
+def _steps() -> Any:
+    return _MODULES.get("_step_kernel") or _module("_step_kernel")
+
+
+def max_step(model: Any, state: dict, dt: float) -> float:
+    """:meth:`.model.ColumnModel.max_step` in one compiled pass (Sturm counts, no LAPACK)."""
+    g = model.grid
+    f = 1.5 if model.order == 2 else 1.0
+    return float(_steps().spinodal_limit(state["lam"], g.weights, model._kd, model.kappa, g.h,
+                                         model.eta, float(dt), f, *model.table))
+
+
+def advance(model: Any, state: dict, t: float, dt: float, lam: Array, p: Array, u: Array | None,
+            d: float, P: float, lam_star: Array, dt_eff: float,
+            lower: Array | float) -> dict | None:
+    """:meth:`.model.ColumnModel._advance` with the budget and internal variables from one
+    compiled pass (``u is None``: frictionless, ``u = d + ∫(λ − 1)`` computed there); ``None``
+    when something is not finite."""
+    g = model.grid
+    n = g.nodes
+    lam_s = state.get("lam_s")
+    has_res = lam_s is not None and model.p_f > 0.0
+    uniform = u is None
+    if uniform:
+        u = np.empty(n)
+    lam_s_new = np.empty(n if has_res else 1)
+    u_w = state.get("u_w")
+    u_w_new = np.empty(n if u_w is not None else 1)
+    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
+    visc, resist, wall, finite = _steps().advance(
+        lam, state["lam"], lam_star, dt_eff, g.weights, g.h, model.eta,
+        lam_s if lam_s is not None else _zeros(n), lw, model.p_f, model.law.w, has_res, p, u,
+        state["u"], u_w if u_w is not None else _zeros(n), model.c if u_w is not None else 0.0,
+        model.slip, PUSH_SCALE * model.p_scale, uniform, d, lam_s_new, u_w_new)
+    ram_work = state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"])
+    if not (finite and np.isfinite(ram_work) and np.isfinite(P) and np.isfinite(d)):
+        return None
+    new = {
+        "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
+        "lam_prev": state["lam"], "u_prev": state["u"], "ram_work": ram_work,
+        "viscous_dissipation": state["viscous_dissipation"] + visc,
+        "wall_dissipation": state["wall_dissipation"] + wall,
+        "resistance_dissipation": state["resistance_dissipation"] + resist,
+        "stored_energy0": state["stored_energy0"],
+    }
+    if lam_s is not None:
+        new["lam_s"] = lam_s_new if has_res else lam_s
+    if u_w is not None:
+        new["u_w"] = u_w_new
+    if "lam_prev" in state:
+        new["lam_prev2"] = state["lam_prev"]
+    return new
+
+
+def error_estimate(model: Any, new: dict, old: dict, older: dict | None) -> float:
+    """:func:`phasefront.stepping.time_error.step_error` of ``λ``, compiled."""
+    if old.get("dt", 0.0) <= 0.0 or "lam_prev" not in old:
+        return 0.0
+    dt1 = older.get("dt", 0.0) if older is not None else 0.0
+    bdf2 = model.order == 2 and "lam_prev2" in old and dt1 > 0.0
+    y2 = old["lam_prev2"] if bdf2 else old["lam_prev"]
+    return float(_steps().milne(new["lam"], float(new["t"]), old["lam"], float(old["t"]),
+                                old["lam_prev"], float(old["dt"]), y2, float(dt1), bdf2,
+                                model.scene.numerics.error_norm == "rms", model.grid.weights))
+
+
+def diagnostics(model: Any, state: dict) -> dict[str, float]:
+    """:meth:`.model.ColumnModel.diagnostics` from one compiled pass over the nodes."""
+    g = model.grid
+    lam = state["lam"]
+    out = np.empty(8)
+    sh = model.shift
+    level = model.lam_mid if model.mx is not None else 0.0
+    _steps().diagnostics(lam, g.X, g.weights, g.h, level, model.mx is not None, model.kappa,
+                         sh if sh is not None else _zeros(g.nodes), sh is not None,
+                         *model.table, out)
+    X_f, domains, x_f, length, stored, integral, lmin, lmax = out.tolist()
+    dissipated = (state["viscous_dissipation"] + state["wall_dissipation"]
+                  + state["resistance_dissipation"])
+    return {
+        "ram_displacement": state["d"],
+        "ram_pressure": state["P"],
+        "bottom_pressure": float(state["p"][-1]),
+        "front_position": x_f,
+        "front_reference": X_f,
+        "alpha": length / g.length,
+        "h_domains": domains,
+        "stored_energy": stored,
+        "ram_work": state["ram_work"],
+        "viscous_dissipation": state["viscous_dissipation"],
+        "wall_dissipation": state["wall_dissipation"],
+        "resistance_dissipation": state["resistance_dissipation"],
+        "energy_residual": state["ram_work"] - (stored - state["stored_energy0"]) - dissipated,
+        "mass_error": abs(integral - (g.length - state["d"])) / g.length,
+        "lam_min": lmin,
+        "lam_max": lmax,
+    }
+
+
+def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any) -> Any:
+    """:meth:`.model.ColumnModel.step` of a frictionless column in one compiled call
+    (:func:`._frictionless_kernel.fused_step`); the same outcome as the numpy path."""
+    from ..stepping.model import StepOutcome
+
+    kern = _kernels()
+    g = model.grid
+    n = g.nodes
+    lam_n = state["lam"]
+    prev = state.get("lam_prev")
+    lam_s = state.get("lam_s")
+    has_res = lam_s is not None and model.p_f > 0.0
+    sh = model.shift
+    mx = model.mx
+    window = model.p_f > 0.0 and mx is not None
+    fp = model._fused_fp
+    lam = np.empty(n)
+    u = np.empty(n)
+    lam_s_new = np.empty(n if has_res else 1)
+    res = np.empty(7)
+    disp = control.kind == "displacement"
+    code = kern.fused_step(lam_n, prev if prev is not None else lam_n, prev is not None,
+                           float(state["dt"]), float(dt), model.order == 2, disp,
+                           float(control.value), float(state["P"]), float(state["d"]),
+                           lam_s if lam_s is not None else _zeros(n), has_res, window,
+                           mx.lam_H if mx is not None else 0.0,
+                           mx.lam_L if mx is not None else 1.0,
+                           sh if sh is not None else _zeros(n), sh is not None, g.weights,
+                           model._kd, fp, model.scene.numerics.max_newton, *model.table, lam, u,
+                           lam_s_new, res)
+    its, resid = int(res[4]), float(res[5])
+    if code != 0:
+        return StepOutcome(None, False, its, REASONS[code] if code < 6 else "nan", resid)
+    P, d, visc, resist = float(res[0]), float(res[1]), float(res[2]), float(res[3])
+    ram_work = state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"])
+    new = {
+        "t": t, "dt": dt, "lam": lam, "p": np.full(n, P), "u": u, "d": d, "P": P,
+        "lam_prev": lam_n, "u_prev": state["u"], "ram_work": ram_work,
+        "viscous_dissipation": state["viscous_dissipation"] + visc,
+        "wall_dissipation": state["wall_dissipation"],
+        "resistance_dissipation": state["resistance_dissipation"] + resist,
+        "stored_energy0": state["stored_energy0"],
+    }
+    if lam_s is not None:
+        new["lam_s"] = lam_s_new if has_res else lam_s
+    if prev is not None:
+        new["lam_prev2"] = prev
+    return StepOutcome(new, True, its, "", resid, finite=bool(np.isfinite(ram_work)))
