@@ -149,16 +149,18 @@ def test_a_column_in_tension_has_no_wall_friction(kernel: str) -> None:
     """A relaxed start with φ'(1) > 0 is a column in tension (p = −φ'(1) < 0): while the
     ram pressure is tensile the walls transmit nothing, so the bottom carries the ram
     pressure (to the Newton tolerance) and no wall work is done; once compressed the run goes
-    on with Janssen friction and completes."""
+    on with Janssen friction and completes. The run is told that its start is not stress-free
+    (issue 14 item 3)."""
     if kernel == "compiled" and not available():
         pytest.skip("numba is not installed")
     e = TwoParabola(a=0.98, b=0.85, c=300.0, modulus=6e4, smoothing=400.0)
     assert float(e.dphi(1.0)) > 0
-    r = pf.run({"geometry": {"height": 0.1, "elements": 100, "diameter": 0.1},
-                "walls": {"friction": 0.3},
-                "material": {"energy": e, "viscosity": 20.0, "capillarity": 0.1},
-                "ram": {"velocity": 1e-3, "stroke": 0.004},
-                "numerics": {"kernel": kernel}}, progress=False)
+    with pytest.warns(UserWarning, match=r"material\.energy: the relaxed start .* not stress-free"):
+        r = pf.run({"geometry": {"height": 0.1, "elements": 100, "diameter": 0.1},
+                    "walls": {"friction": 0.3},
+                    "material": {"energy": e, "viscosity": 20.0, "capillarity": 0.1},
+                    "ram": {"velocity": 1e-3, "stroke": 0.004},
+                    "numerics": {"kernel": kernel}}, progress=False)
     assert r.completed, r.stop_reason
     h = r.history
     tension = h["ram_pressure"] < 0

@@ -73,6 +73,7 @@ def test_lattice_pinning_of_under_resolved_fronts():
 
 
 @pytest.mark.filterwarnings("ignore:no nucleation site:UserWarning")
+@pytest.mark.filterwarnings("ignore:material.energy. the relaxed start:UserWarning")  # p(1) = 500 Pa
 def test_under_resolved_scene_warns():
     """A scene with h > δ/4 warns, naming geometry.elements."""
     with pytest.warns(UserWarning, match="geometry.elements"):
