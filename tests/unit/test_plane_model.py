@@ -132,6 +132,25 @@ def test_warnings_for_an_ill_posed_shear_modulus_and_under_resolution() -> None:
     assert m.delta == pytest.approx(5.75e-3, rel=0.01) and m.maxwell.lam_L is not None
 
 
+@pytest.mark.parametrize("elements, lateral, warns", [(8, 8, True), (40, 2, False), (40, 40, False)])
+def test_resolution_warning_measures_the_element_height(elements: int, lateral: int,
+                                                        warns: bool) -> None:
+    """The resolution check uses the element size across the (shallow) front — its height —
+    not the longest side: 40 rows of 0.5 mm resolve δ = 5.75 mm (h ≤ δ/4 = 1.44 mm) even with
+    7.5 mm wide elements; 8 rows of 2.5 mm do not."""
+    import warnings
+
+    sc = _scene("cell").replace({"geometry.elements": elements,
+                                 "geometry.lateral_elements": lateral})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        PlaneModel(sc)
+    told = [str(w.message) for w in caught if "under-resolved" in str(w.message)]
+    assert bool(told) == warns, told
+    if warns:
+        assert "element height h = 0.0025 m" in told[0]
+
+
 @pytest.mark.parametrize("solver", ["splu", "auto"])
 def test_steps_from_a_checkpointed_state_repeat_bit_for_bit(tmp_path, solver: str) -> None:
     """A fresh model (a resumed run) stepping from a state read back from a checkpoint takes

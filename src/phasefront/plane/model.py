@@ -204,11 +204,15 @@ class PlaneModel:
         from ..column.model import interface_width
 
         self.delta = interface_width(self.energy, self.maxwell, float(mat.capillarity))
-        h = self.mesh.h_max
+        # The front is shallow (its normal along the height): what resolves it is the elements'
+        # extent across it, their height — not their longest side (an anisotropic mesh with
+        # wide, flat elements resolves it too).
+        h = self.mesh.h_vertical
         if h > 0.25 * self.delta:
             n_need = int(np.ceil(4 * self.mesh.height / self.delta))
             self._warn(f"geometry.elements: the interface (width δ = {self.delta:.3g} m) is "
-                       f"under-resolved by h = {h:.3g} m > δ/4; fronts may be pinned or slowed "
+                       f"under-resolved by the element height h = {h:.3g} m > δ/4 across the "
+                       "front; fronts may be pinned or slowed "
                        f"(physics.md §4) — use at least {n_need} elements along the height")
 
     def default_stroke(self) -> float:
