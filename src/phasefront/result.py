@@ -71,6 +71,14 @@ class Result:
         sel = (a > lo) & (a < hi)
         return float(np.median(self.history["ram_pressure"][sel])) if np.any(sel) else float("nan")
 
+    def tongue_statistics(self) -> list[Any]:
+        """Front depth statistics across the width at every snapshot of a 2D cell run (width
+        average, lateral std and range, tongue width; m):
+        :func:`phasefront.diagnostics.roughness.roughness_history`."""
+        from .diagnostics.roughness import roughness_history
+
+        return roughness_history(self)
+
     def summary(self) -> dict[str, Any]:
         """Scalars of the run (what ``summary.json`` holds)."""
         h = self.history
