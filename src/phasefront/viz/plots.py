@@ -147,6 +147,17 @@ def _MonotoneResistance(stored: Any, p_f: float, eps: float) -> Any:
     return _make_monotone_resistance()(stored, p_f, eps)
 
 
+def _full_maxwell(scene: Any, mx: Any) -> Any:
+    """``mx`` if it is a full :func:`phasefront.maxwell` result, else ``pf.maxwell(φ)`` of the
+    scene's energy (a 2D result carries only ``λ_L, λ_H, p_t``; φ is every model's Maxwell
+    data, physics.md §9)."""
+    if hasattr(mx, "batch_shape"):
+        return mx
+    from ..common_tangent import maxwell
+
+    return maxwell(scene.material.energy)
+
+
 def _reference_velocity(scene: Any) -> float | None:
     """The constant ram speed (m/s) of a velocity-controlled scene, else ``None``."""
     ram = scene.ram
@@ -199,7 +210,8 @@ def plot_pressure_displacement(result: Any, ax: Any = None, reference: bool = Tr
                        label=r"plateau $p_t + \eta v I/[\lambda]^2$" + f" = {plateau:.4g} Pa")
         elif c > 0:
             d = np.linspace(0.0, float(h["ram_displacement"].max()), 300)
-            ref = theory.sharp_interface_reference(_loading_energy(sc), mx, c, sc.geometry.height, d)
+            ref = theory.sharp_interface_reference(_loading_energy(sc), _full_maxwell(sc, mx), c,
+                                                   sc.geometry.height, d)
             ax.plot(1e3 * ref.d, ref.p_ram, color="C3", ls="-.", lw=1.2,
                     label=f"sharp-interface reference (c = {c:.3g} /m)")
     ax.set_xlabel("ram displacement $d$ (mm)")
@@ -282,7 +294,8 @@ def plot_front(result: Any, ax: Any = None) -> Any:
     if v is not None and mx is not None and c > 0:
         from .. import theory
 
-        ref = theory.sharp_interface_reference(_loading_energy(sc), mx, c, sc.geometry.height, d)
+        ref = theory.sharp_interface_reference(_loading_energy(sc), _full_maxwell(sc, mx), c,
+                                               sc.geometry.height, d)
         ok = ref.x_f > 0
         ax.plot(t[ok], 1e3 * (d[ok] + ref.x_f[ok]), color="C3", ls="-.", lw=1.2,
                 label="sharp-interface reference")
