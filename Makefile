@@ -15,12 +15,13 @@ $(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install --quiet --upgrade pip
 
+# The demo install includes the fast 2D path (numba; PARDISO where MKL wheels exist).
 $(STAMP): pyproject.toml | $(PY)
-	$(PIP) install --quiet -e ".[viz,progress]"
+	$(PIP) install --quiet -e ".[viz,progress,fast2d]"
 	touch $@
 
 $(TESTSTAMP): pyproject.toml | $(PY)
-	$(PIP) install --quiet -e ".[all]"
+	$(PIP) install --quiet -e ".[all,fast2d]"
 	touch $@ $(STAMP)
 
 install: $(STAMP)

@@ -60,6 +60,19 @@ def build_model(scene: Scene) -> Model:
     return build_plane_model(scene)
 
 
+_FAST2D_NOTED: list[bool] = []
+
+
+def _note_fast2d() -> None:
+    """Log once per process which fast-2D packages are missing and what is used instead."""
+    from .fastpath import fast2d_note
+
+    note = fast2d_note()
+    if note is not None and not _FAST2D_NOTED:
+        _FAST2D_NOTED.append(True)
+        log.warning(note)
+
+
 @contextlib.contextmanager
 def _interruptible() -> Iterator[list[bool]]:
     """Turn SIGINT/SIGTERM into a flag the loop checks between steps (main thread only).
@@ -122,6 +135,8 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
         raise SceneError("output.directory", "resume needs a run directory")
     tic = _time.perf_counter()
     model = build_model(scene)
+    if scene.geometry.kind != "column":
+        _note_fast2d()
     scene_toml = scene.to_toml() if outdir is not None else ""
 
     history_rows: list[dict[str, float]] = []

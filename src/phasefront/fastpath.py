@@ -1,0 +1,39 @@
+"""Which parts of the fast 2D path are installed, and the one line saying what falls back.
+
+The 2D models use two optional packages (the ``fast2d`` extra, installed by ``make demo``):
+
+- ``numba`` — the fused, compiled element loop (:mod:`phasefront.plane.fused`); without it
+  the batched numpy loop (~3× slower assembly at 100 × 100);
+- ``pypardiso`` (MKL PARDISO; wheels for x86-64 Linux and Windows) — the sparse direct solver
+  (:mod:`phasefront.plane.linear_solver`); without it SuperLU (~10× slower factorisation at
+  100 × 100).
+
+Both are looked up with :func:`importlib.util.find_spec` (nothing is imported here).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+
+__all__ = ["FAST2D", "missing_fast2d", "fast2d_note"]
+
+#: ``(package, what it accelerates, the fallback used without it)``.
+FAST2D: tuple[tuple[str, str, str], ...] = (
+    ("numba", "compiled element loop", "numpy loop"),
+    ("pypardiso", "PARDISO solver", "SuperLU"),
+)
+
+
+def missing_fast2d() -> list[str]:
+    """Names of the fast-2D packages that are not installed."""
+    return [name for name, _, _ in FAST2D if importlib.util.find_spec(name) is None]
+
+
+def fast2d_note() -> str | None:
+    """One line naming what is missing and what is used instead; ``None`` when complete."""
+    missing = set(missing_fast2d())
+    if not missing:
+        return None
+    parts = [f"{name} ({what}) → {fallback}" for name, what, fallback in FAST2D if name in missing]
+    return ("fast 2D path incomplete, falling back: " + "; ".join(parts)
+            + " — pip install 'phasefront[fast2d]' (pypardiso: x86-64 Linux/Windows)")
