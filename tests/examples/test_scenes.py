@@ -46,10 +46,15 @@ def test_every_scene_validates_and_has_a_header(path: Path) -> None:
     assert pf.Scene.from_dict(tomllib.loads(scene.to_toml())) == scene
 
 
-def test_demo_scene_is_the_shipped_file() -> None:
-    from phasefront.cli.demo_cmd import demo_scene
+def test_demo_scenes_are_the_shipped_files() -> None:
+    """``phasefront demo`` is scenes/paper_cell.toml at the demo resolution (one frame per second
+    of ram travel); ``--column`` is scenes/paper_cell_column.toml."""
+    from phasefront.cli.demo_cmd import CELL_RESOLUTION, demo_scene
 
-    assert demo_scene() == pf.Scene.from_toml(SCENES / "paper_cell_column.toml")
+    cell = pf.Scene.from_toml(SCENES / "paper_cell.toml").replace(
+        {**CELL_RESOLUTION, "output.every": 1.0})
+    assert demo_scene() == cell
+    assert demo_scene(column=True) == pf.Scene.from_toml(SCENES / "paper_cell_column.toml")
 
 
 def test_frictionless_column_sits_on_the_plateau() -> None:

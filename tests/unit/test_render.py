@@ -66,6 +66,26 @@ def test_render_line_frame_png_without_phase_uses_mid_density(tmp_path: Path) ->
     assert red.sum() > 3, "the front (mid-density contour) is missing"
 
 
+def test_column_is_drawn_upright_with_the_ram_on_top(tmp_path: Path) -> None:
+    """A column along X (ram at X = 0) is drawn along y in mm, ram face on top (y = L − X − u),
+    as a strip across x; a 2D frame keeps its coordinates (mm)."""
+    from phasefront.viz.render import _prepare
+
+    f = line_frame()
+    vtu = write_frame(tmp_path / "l.vtu", **f)
+    mesh = _prepare(vtu, warp=True, displacement="displacement")
+    pts = np.asarray(mesh.points)
+    b = mesh.bounds
+    assert b[3] - b[2] > 10 * (b[1] - b[0])  # tall and narrow
+    top = pts[:, 1] == pts[:, 1].max()
+    rho = np.asarray(mesh.point_data["density"])
+    # the ram end (X = 0, u = 0) is on top at y = L = 300 mm; the dense end (X = L) at the bottom
+    assert pts[top, 1].max() == pytest.approx(300.0)
+    assert np.all(rho[top] < 1100) and rho[np.argmin(pts[:, 1])] > 1400
+    quad = _prepare(write_frame(tmp_path / "q.vtu", **quad_frame(0.0)), False, "displacement")
+    assert quad.bounds[1] == pytest.approx(20.0) and quad.bounds[3] == pytest.approx(30.0)
+
+
 def test_render_frame_accepts_meshio_mesh_and_rejects_unknown_field(tmp_path: Path) -> None:
     from phasefront.io import read_frame
 

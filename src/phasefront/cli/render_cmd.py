@@ -37,8 +37,10 @@ def register(subparsers: Any) -> None:
 
 
 def render_directory(directory: str | Path, field: str = "density", gif: bool = True,
-                     max_frames: int = 60, window_size: tuple[int, int] = (800, 600)) -> dict[str, Path]:
-    """Render ``directory/frames.pvd`` into ``directory``; see :func:`phasefront.viz.render.render_collection`."""
+                     max_frames: int = 60, window_size: tuple[int, int] = (800, 600),
+                     **options: Any) -> dict[str, Path]:
+    """Render ``directory/frames.pvd`` into ``directory``; ``options`` (``front_field``,
+    ``front_level``, ...) and the rest as for :func:`phasefront.viz.render.render_collection`."""
     pvd = Path(directory) / "frames.pvd"
     if not pvd.is_file():
         raise FileNotFoundError(f"{pvd} not found: run the scene with output.vtk = true "
@@ -48,7 +50,7 @@ def render_directory(directory: str | Path, field: str = "density", gif: bool = 
     from ..viz.render import render_collection
 
     return render_collection(pvd, directory, field=field, gif=gif, max_frames=max_frames,
-                             window_size=window_size)
+                             window_size=window_size, **options)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -3,8 +3,11 @@
 A frame is drawn in the x–y plane (or r–z for axisymmetric meshes) seen from +z with a parallel
 camera, coloured by a field (default ``density``) with a scalar bar, optionally warped by its
 ``displacement`` field, with the front drawn as a contour: the ``phase = 0.5`` line if the frame
-has a ``phase`` field, else the mid-range contour of the coloured field. A 1D column (line cells)
-is drawn as a thin strip across its axis so that it fills pixels and its front shows as a bar.
+has a ``phase`` field, else the mid-range contour of the coloured field. Coordinates are drawn
+in mm with labelled axes. The ram is on top: 2D meshes have it at ``y = H`` already; a 1D column
+(line cells along its reference coordinate ``X``, ram at ``X = 0``) is turned upright
+(``y = L − X − u``) and drawn as a strip across its axis so that it fills pixels and its front
+shows as a bar.
 
 pyvista, VTK and imageio are imported inside the functions; headless machines need Mesa EGL,
 selected by ``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow`` (set here if unset). Images are
@@ -30,6 +33,7 @@ __all__ = ["render_collection", "render_frame"]
 
 _STRIP_WIDTH = 0.06  # width of the strip drawn for a 1D column, fraction of its length
 _VTK_LINE = 3
+_MM = 1e3  # drawn coordinates: mm
 
 
 def _pyvista() -> Any:
@@ -104,16 +108,30 @@ def _strip(mesh: pv.DataSet, axis: int, width: float) -> pv.UnstructuredGrid:
     return strip
 
 
+def _upright(mesh: pv.DataSet, axis: int, length: float) -> pv.DataSet:
+    """A column along ``axis`` (ram at its low end) moved onto the y axis, ram on top:
+    ``y = length − X``."""
+    out = mesh.copy()
+    pts = np.zeros((mesh.n_points, 3))
+    pts[:, 1] = length - np.asarray(mesh.points, dtype=float)[:, axis]
+    out.points = pts
+    return out
+
+
 def _prepare(source: StrPath | pv.DataSet | meshio.Mesh, warp: bool,
              displacement: str) -> pv.DataSet:
+    """The frame as drawn: warped, a column upright as a strip (ram on top), in mm."""
     mesh = _as_dataset(source)
     axis = _line_axis(mesh) if _is_line_mesh(mesh) else None
-    if warp:
-        mesh = _warp(mesh, displacement, axis)
     if axis is not None:
         b = mesh.bounds
         length = max(b[2 * axis + 1] - b[2 * axis], 1e-300)
-        mesh = _strip(mesh, axis, _STRIP_WIDTH * length)
+    if warp:
+        mesh = _warp(mesh, displacement, axis)
+    if axis is not None:
+        mesh = _strip(_upright(mesh, axis, length), 1, _STRIP_WIDTH * length)
+    mesh = mesh.copy() if mesh is not None else mesh
+    mesh.points = np.asarray(mesh.points, dtype=float) * _MM
     return mesh
 
 
@@ -148,15 +166,26 @@ def _front(mesh: pv.DataSet, field: str, front_field: str,
     return contour if contour.n_points > 0 else None
 
 
+#: Where the mesh is drawn, as fractions of the window: left edge, width, bottom edge, height
+#: (room for the axis labels on the left and below, the scalar bar on the right).
+_VIEWPORT = (0.14, 0.56, 0.11, 0.80)
+
+#: Scalar bar titles with units.
+_UNITS = {"density": "density (kg/m^3)", "pressure": "pressure (Pa)", "stretch": "stretch",
+          "phase": "phase (0 L, 1 H)"}
+
+
 def _set_camera(plotter: Any, bounds: Sequence[float], window_size: tuple[int, int]) -> None:
-    """Parallel camera looking down −z at the x–y box ``bounds``, leaving room for the bar."""
+    """Parallel camera looking down −z at the x–y box ``bounds``, placing it in
+    :data:`_VIEWPORT` of the window."""
     x0, x1, y0, y1 = bounds[:4]
     w, h = max(x1 - x0, 1e-300), max(y1 - y0, 1e-300)
     aspect = window_size[0] / window_size[1]
-    usable = 0.72  # fraction of the width left of the scalar bar
-    cx = 0.5 * (x0 + x1) + 0.5 * (1.0 - usable) * w / usable
-    cy = 0.5 * (y0 + y1)
-    scale = 0.5 * max(h, w / (aspect * usable)) * 1.08
+    left, fx, bottom, fy = _VIEWPORT
+    scale = 0.5 * max(h / fy, w / (fx * aspect))
+    view_w, view_h = 2.0 * scale * aspect, 2.0 * scale
+    cx = 0.5 * (x0 + x1) + (0.5 - left - 0.5 * fx) * view_w
+    cy = 0.5 * (y0 + y1) + (0.5 - bottom - 0.5 * fy) * view_h
     cam = plotter.camera
     cam.parallel_projection = True
     cam.focal_point = (cx, cy, 0.0)
@@ -181,10 +210,14 @@ def _draw(plotter: Any, mesh: pv.DataSet, field: str, show_front: bool, front_fi
     plotter.add_mesh(mesh, scalars=field, preference=preference, cmap=cmap, clim=clim,
                      show_scalar_bar=False, lighting=False, render=False)
     font = max(8, round(plotter.window_size[1] / 40))
-    plotter.add_scalar_bar(title=field, vertical=True, position_x=0.76, position_y=0.08,
-                           width=0.05, height=0.76, fmt="%.3g", n_labels=5,
+    plotter.add_scalar_bar(title=_UNITS.get(field, field), vertical=True, position_x=0.78,
+                           position_y=0.11, width=0.05, height=0.70, fmt="%.4g", n_labels=5,
                            title_font_size=font + 2, label_font_size=font, color="black",
                            render=False)
+    plotter.show_bounds(mesh=mesh, show_zaxis=False, show_zlabels=False, use_2d=True,
+                        xtitle="x (mm)", ytitle="y (mm)", color="black",
+                        font_size=font, location="outer", n_xlabels=3, n_ylabels=5,
+                        fmt="%.0f", render=False)
     if show_front:
         front = _front(mesh, field, front_field, front_level)
         if front is not None:
@@ -333,7 +366,7 @@ def render_collection(pvd_path: StrPath, out_dir: StrPath, field: str = "density
         for k, mesh in zip(chosen, meshes):
             plotter.clear()
             _draw(plotter, mesh, field, show_front, front_field, front_level, clim, cmap,
-                  f"t = {frames[k][0]:.4g} s")
+                  f"t = {frames[k][0]:.4g} s, ram on top")
             _set_camera(plotter, bounds, window_size)
             plotter.render()  # screenshot() renders only the first time by itself
             images.append(plotter.screenshot(return_img=True))
