@@ -3,7 +3,8 @@
 Files (only with ``output.directory``): ``scene.toml`` (a copy), ``history.csv`` (rewritten
 atomically every few seconds and at the end), ``summary.json``, ``checkpoint.npz`` (every
 ``numerics.checkpoint_every`` steps, at the end and on interruption), and with ``output.vtk``
-``frames.pvd`` + ``frames_NNNNN.vtu``. SIGINT/SIGTERM finish the current step, write everything
+``frames.pvd`` + ``frames_NNNNN.vtu``; with ``output.plots`` the standard plots (and for a 2D
+cell the front across the width, :func:`phasefront.viz.fronts.write_front_outputs`). SIGINT/SIGTERM finish the current step, write everything
 and return with ``stop_reason = "interrupted"`` (a second signal during the same step aborts at
 once with :class:`KeyboardInterrupt`, after flushing the history and frames; the checkpoint
 then is the last periodic one); ``run(scene, resume=True)`` continues from the checkpoint and
@@ -233,6 +234,10 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
                 from .viz.plots import write_standard_plots
 
                 write_standard_plots(result, outdir)
+                if scene.geometry.kind == "cell" and result.snapshots:
+                    from .viz.fronts import write_front_outputs
+
+                    write_front_outputs(result, outdir)  # nothing without a transformation
             except ImportError as exc:  # matplotlib missing: the numbers are still written
                 log.warning("plots skipped: %s", exc)
     return result

@@ -21,7 +21,8 @@ SUMMARY_KEYS: list[tuple[str, str]] = [
 #: Files a run directory may hold, in the order they are listed.
 RUN_FILES = ["scene.toml", "history.csv", "summary.json", "checkpoint.npz", "frames.pvd",
              "pressure_displacement.png", "spacetime.png", "front.png", "profiles.png",
-             "frames_density.png", "frames_density.gif", "maxwell.png"]
+             "frames_density.png", "frames_density.gif", "maxwell.png", "front_depth.png",
+             "front_depth.csv", "tongues.csv"]
 
 
 def load_scene(path: str | Path) -> Any:

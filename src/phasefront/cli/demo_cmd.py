@@ -229,11 +229,11 @@ def run(args: argparse.Namespace) -> int:
     plot_maxwell(result.maxwell if args.column else _maxwell_of(scene), ax=fig.subplots(1, 2))
     fig.savefig(out / "maxwell.png", dpi=110)
     tongues = None
-    if scene.geometry.kind == "cell" and result.snapshots:
+    if scene.geometry.kind == "cell" and result.snapshots:  # the front files: pf.run wrote them
         from ..io.summary import write_summary
-        from ..viz.fronts import write_front_outputs
 
-        extra.extend(write_front_outputs(result, out))
+        extra.extend(out / name for name in ("front_depth.png", "front_depth.csv", "tongues.csv")
+                     if (out / name).exists())
         tongues = tongue_summary(result)
         write_summary(out / "summary.json", {**result.summary(), "tongues": tongues})
     t_plots = time.perf_counter() - tic - t_sim

@@ -13,7 +13,8 @@ EPILOG = """\
 The run directory is --out, else the scene's output.directory, else out/<scene file stem>.
 It holds scene.toml (a copy), history.csv (one row per time step), summary.json, checkpoint.npz
 and, with output.vtk (or --vtk), frames.pvd + frames_NNNNN.vtu for ParaView; with output.plots
-(or --plots), pressure_displacement.png, spacetime.png, front.png, profiles.png.
+(or --plots), pressure_displacement.png, spacetime.png, front.png, profiles.png (a 2D cell
+also front_depth.png, front_depth.csv and tongues.csv: the front across the width).
 Ctrl-C finishes the current step, writes everything and exits with status 130; --resume
 continues from checkpoint.npz. Exit status: 0 completed, 1 stopped early, 2 bad input.
 

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = ["TongueStatistics", "front_profile", "tongue_statistics", "roughness_history",
-           "front_depth_table"]
+           "front_depth_table", "has_phases"]
 
 Array = NDArray[np.float64]
 
@@ -141,9 +141,16 @@ def tongue_statistics(snapshot: Any, level: float) -> TongueStatistics:
                             float(np.ptp(d)), width, complete)
 
 
+def has_phases(result: Any) -> bool:
+    """Whether the result's energy has a transformation (finite ``λ_L``, ``λ_H``): a front to
+    measure."""
+    mx = result.maxwell
+    return bool(mx is not None and mx.lam_L is not None and np.isfinite(mx.lam_L))
+
+
 def _level(result: Any) -> float:
     mx = result.maxwell
-    if mx is None or mx.lam_L is None or not np.isfinite(mx.lam_L):
+    if not has_phases(result):
         raise ValueError("tongue statistics need a transformation (Maxwell data λ_L, λ_H)")
     return 0.5 * (float(mx.lam_L) + float(mx.lam_H))
 

@@ -84,11 +84,15 @@ def plot_roughness(result: Any, ax: Any = None) -> Any:
 
 def write_front_outputs(result: Any, directory: str | Path, dpi: int = 110) -> list[Path]:
     """Write ``front_depth.png``, ``front_depth.csv`` and ``tongues.csv`` (see the module
-    docstring) into ``directory``; returns their paths."""
+    docstring) into ``directory``; returns their paths (none without snapshots or without a
+    transformation)."""
     from matplotlib.figure import Figure
 
-    from ..diagnostics.roughness import front_depth_table, roughness_history
+    from ..diagnostics.roughness import front_depth_table, has_phases, roughness_history
     from ..io.atomic import atomic_write_bytes, atomic_write_text
+
+    if not result.snapshots or not has_phases(result):
+        return []
 
     out = Path(directory)
     x, t, D = front_depth_table(result)

@@ -34,6 +34,7 @@ __all__ = ["render_collection", "render_frame"]
 _STRIP_WIDTH = 0.06  # width of the strip drawn for a 1D column, fraction of its length
 _VTK_LINE = 3
 _MM = 1e3  # drawn coordinates: mm
+_COLUMN_MARK = "phasefront_column_strip"
 
 
 def _pyvista() -> Any:
@@ -130,6 +131,7 @@ def _prepare(source: StrPath | pv.DataSet | meshio.Mesh, warp: bool,
         mesh = _warp(mesh, displacement, axis)
     if axis is not None:
         mesh = _strip(_upright(mesh, axis, length), 1, _STRIP_WIDTH * length)
+        mesh.field_data[_COLUMN_MARK] = np.array([1])  # its width is drawn, not physical
     mesh = mesh.copy() if mesh is not None else mesh
     mesh.points = np.asarray(mesh.points, dtype=float) * _MM
     return mesh
@@ -211,11 +213,14 @@ def _draw(plotter: Any, mesh: pv.DataSet, field: str, show_front: bool, front_fi
                      show_scalar_bar=False, lighting=False, render=False)
     font = max(8, round(plotter.window_size[1] / 40))
     plotter.add_scalar_bar(title=_UNITS.get(field, field), vertical=True, position_x=0.78,
-                           position_y=0.11, width=0.05, height=0.70, fmt="%.4g", n_labels=5,
+                           position_y=0.11, width=0.05, height=0.6, fmt="%.4g", n_labels=5,
                            title_font_size=font + 2, label_font_size=font, color="black",
                            render=False)
+    column = _COLUMN_MARK in mesh.field_data
     plotter.show_bounds(mesh=mesh, show_zaxis=False, show_zlabels=False, use_2d=True,
-                        xtitle="x (mm)", ytitle="y (mm)", color="black",
+                        show_xaxis=not column, show_xlabels=not column,
+                        xtitle="" if column else "x (mm)",
+                        ytitle="height above the bottom (mm)" if column else "y (mm)", color="black",
                         font_size=font, location="outer", n_xlabels=3, n_ylabels=5,
                         fmt="%.0f", render=False)
     if show_front:
