@@ -262,7 +262,9 @@ def plot_spacetime(result: Any, ax: Any = None, field: str = "rho") -> Any:
     ax.figure.colorbar(mesh, ax=ax, label=labels.get(field, field))
     ax.set_xlabel("time $t$ (s)")
     ax.set_ylabel("depth below the ram $X$ (mm)")
-    ax.set_title("Space–time density map")
+    two_d = np.asarray(result.snapshots[0].fields["X"]).ndim == 2
+    ax.set_title("Space–time map of the width-averaged density" if two_d and field == "rho"
+                 else "Space–time density map")
     return ax
 
 
