@@ -33,16 +33,17 @@ __all__ = ["register", "run", "DEMO_CELL", "DEMO_COLUMN", "CELL_RESOLUTION", "de
            "QUICK", "QUICK_COLUMN"]
 
 #: The demo's mesh of the 2D cell (elements along the height × across), chosen by measurement
-#: (README, demo section): the lateral size resolves the disorder's correlation length.
+#: (README, "The demo"): at 60 × 60 the front's std and tongue width are within 35 % and 15 % of
+#: 100 × 100; at 50 × 50 the tongues are half again as wide.
 CELL_RESOLUTION: dict[str, Any] = {"geometry.elements": 60, "geometry.lateral_elements": 60}
 
 #: The 2D demo scene (TOML): ``scenes/paper_cell.toml`` with :data:`CELL_RESOLUTION` and one
 #: frame per second of ram travel.
 DEMO_CELL = '''\
 # The paper's quasi-2D cell (Gioia & Cuitiño, PRL 88, 204302, 2002, Fig. 2) in 2D, at the demo
-# resolution: scenes/paper_cell.toml with 60 × 60 elements (3.3 mm; the interface, δ ≈ 5.6 mm,
-# is under-resolved along the height — the model says so — while the disorder's correlation
-# length, 4 mm, is sampled by the lateral elements). Wet glass beads in a 20 × 20 cm cell with
+# resolution: scenes/paper_cell.toml with 60 × 60 elements (3.3 mm), the coarsest mesh whose
+# tongues stay near those at 100 × 100 (README, "The demo"); the interface, δ ≈ 5.6 mm, is
+# under-resolved along the height, and the model says so. Wet glass beads in a 20 × 20 cm cell with
 # a 1.9 mm gap: the plates' friction is a body force c_p = 2 μ_p K/t, the side walls a Coulomb
 # traction. Shows: a front nucleating at the ram and advancing in broad tongues; ram pressure
 # above p_t, reduced pressure at the bottom. This is the scene `phasefront demo` runs.

@@ -219,7 +219,8 @@ def plot_pressure_displacement(result: Any, ax: Any = None, reference: bool = Tr
     if float(np.min(h["ram_pressure"])) < 0.5 * float(np.max(h["ram_pressure"])):
         ax.set_ylim(bottom=0.0)
     ax.legend(loc="best", fontsize=8)
-    ax.set_title("Ram pressure against displacement")
+    ax.set_title("Ram and bottom pressure against displacement" if c > 0
+                 else "Ram pressure against displacement")
     return ax
 
 
