@@ -34,6 +34,7 @@ def fast2d_note() -> str | None:
     missing = set(missing_fast2d())
     if not missing:
         return None
-    parts = [f"{name} ({what}) → {fallback}" for name, what, fallback in FAST2D if name in missing]
+    parts = [f"{name} ({what}) → {fallback}" for name, what, fallback in FAST2D
+             if name in missing]
     return ("fast 2D path incomplete, falling back: " + "; ".join(parts)
             + " — pip install 'phasefront[fast2d]' (pypardiso: x86-64 Linux/Windows)")

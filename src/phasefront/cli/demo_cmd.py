@@ -184,7 +184,8 @@ def _describe(scene: Any) -> str:
     g = scene.geometry
     if g.kind == "cell":
         mesh = f"{g.elements} × {g.lateral_elements} elements (height × width)"
-        size = f"{1e3 * g.height:.0f} × {1e3 * g.width:.0f} mm cell, gap {1e3 * g.thickness:.3g} mm"
+        size = (f"{1e3 * g.height:.0f} × {1e3 * g.width:.0f} mm cell, "
+                f"gap {1e3 * g.thickness:.3g} mm")
         friction = f"plate friction {scene.walls.plate_friction}, side walls {scene.walls.friction}"
     else:
         mesh = f"{g.elements} elements"
@@ -194,9 +195,9 @@ def _describe(scene: Any) -> str:
 
 
 def tongue_summary(result: Any) -> dict[str, Any]:
-    """Tongue statistics of a 2D cell run for ``summary.json`` (m, s): the peak lateral std and
-    range of the front depth, the median tongue width over the snapshots where the front is
-    complete, and every snapshot's statistics."""
+    """Tongue statistics of a 2D cell run for ``summary.json`` (m, s): the median and peak
+    lateral std and range of the front depth and the median tongue width over the snapshots
+    where the front is complete, and every snapshot's statistics."""
     from ..diagnostics.roughness import roughness_history
 
     stats = roughness_history(result)
@@ -204,6 +205,8 @@ def tongue_summary(result: Any) -> dict[str, Any]:
     widths = [s.tongue_width for s in done if np.isfinite(s.tongue_width)]
     g = result.scene.geometry
     return {
+        "median_std": float(np.median([s.std for s in done])) if done else float("nan"),
+        "median_range": float(np.median([s.range for s in done])) if done else float("nan"),
         "max_std": max((s.std for s in done), default=float("nan")),
         "max_range": max((s.range for s in done), default=float("nan")),
         "median_tongue_width": float(np.median(widths)) if widths else float("nan"),
@@ -251,8 +254,10 @@ def run(args: argparse.Namespace) -> int:
     print(report(result, out, extra))
     if tongues is not None:
         mm = 1e3
-        print(f"front across the width: lateral std of its depth up to {mm * tongues['max_std']:.3g} mm "
-              f"(range up to {mm * tongues['max_range']:.3g} mm), tongues "
+        print(f"front across the width: lateral std of its depth "
+              f"{mm * tongues['median_std']:.3g} mm (median; max {mm * tongues['max_std']:.3g} mm), "
+              f"range {mm * tongues['median_range']:.3g} mm "
+              f"(max {mm * tongues['max_range']:.3g} mm), tongues "
               f"~{mm * tongues['median_tongue_width']:.3g} mm wide; elements "
               f"{mm * tongues['element_height']:.3g} mm (height) × "
               f"{mm * tongues['element_width']:.3g} mm (width)")

@@ -110,7 +110,8 @@ def front_profile(snapshot: Any, level: float) -> tuple[Array, Array, NDArray[np
         idx = idx[np.argsort(X[idx, 1])]
         xs[c] = X[idx[0], 0]
         d = _line_depth(X[idx, 1], uy[idx], lam[idx], level)
-        depths[c] = d if d >= 0.0 else float(X[idx[-1], 1] + uy[idx[-1]] - X[idx[0], 1] - uy[idx[0]])
+        top, bottom = idx[-1], idx[0]
+        depths[c] = d if d >= 0.0 else float(X[top, 1] + uy[top] - X[bottom, 1] - uy[bottom])
         through[c] = d < 0.0
     return xs, depths, through
 

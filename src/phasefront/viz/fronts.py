@@ -97,10 +97,12 @@ def write_front_outputs(result: Any, directory: str | Path, dpi: int = 110) -> l
     out = Path(directory)
     x, t, D = front_depth_table(result)
     rows = [f"{tk:.9g},{xi:.9g},{d:.9g}" for tk, Dk in zip(t, D) for xi, d in zip(x, Dk)]
-    written = [atomic_write_text(out / "front_depth.csv", "time,x,depth\n" + "\n".join(rows) + "\n")]
+    written = [atomic_write_text(out / "front_depth.csv",
+                                 "time,x,depth\n" + "\n".join(rows) + "\n")]
     stats = roughness_history(result)
     lines = ["time,mean,std,range,tongue_width,complete"] + [
-        f"{s.time:.9g},{s.mean:.9g},{s.std:.9g},{s.range:.9g},{s.tongue_width:.9g},{int(s.complete)}"
+        f"{s.time:.9g},{s.mean:.9g},{s.std:.9g},{s.range:.9g},{s.tongue_width:.9g},"
+        f"{int(s.complete)}"
         for s in stats]
     written.append(atomic_write_text(out / "tongues.csv", "\n".join(lines) + "\n"))
     fig = Figure(figsize=(11, 4.2), constrained_layout=True)

@@ -220,7 +220,8 @@ def _draw(plotter: Any, mesh: pv.DataSet, field: str, show_front: bool, front_fi
     plotter.show_bounds(mesh=mesh, show_zaxis=False, show_zlabels=False, use_2d=True,
                         show_xaxis=not column, show_xlabels=not column,
                         xtitle="" if column else "x (mm)",
-                        ytitle="height above the bottom (mm)" if column else "y (mm)", color="black",
+                        ytitle="height above the bottom (mm)" if column else "y (mm)",
+                        color="black",
                         font_size=font, location="outer", n_xlabels=3, n_ylabels=5,
                         fmt="%.0f", render=False)
     if show_front:
