@@ -22,7 +22,7 @@ meshio = pytest.importorskip("meshio")
 COMMON = ["scene.toml", "history.csv", "summary.json", "frames.pvd", "pressure_displacement.png",
           "spacetime.png", "front.png", "profiles.png", "maxwell.png", "frames_density.png",
           "frames_density.gif"]
-CELL_ONLY = ["front_depth.png", "front_depth.csv", "tongues.csv"]
+CELL_ONLY = ["front_depth.png", "front_depth.csv", "tongues.csv", "front_density.png"]
 QUICK_SIZE = (480, 400)  # --quick render window (width, height)
 
 
@@ -73,6 +73,10 @@ def test_demo_quick_cell(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     t = s["tongues"]
     assert len(t["snapshots"]) == tongues.size and t["max_std"] > 0
     assert "front across the width" in stdout
+    mid = iio.imread(out / "front_density.png")
+    assert mid.shape[:2] == (QUICK_SIZE[1], QUICK_SIZE[0])
+    red = (mid[..., 0] > 200) & (mid[..., 1] < 60) & (mid[..., 2] < 60)
+    assert red.sum() > 20, "the front (red θ = λ_mid contour) is missing half way down"
 
 
 def test_demo_quick_column(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

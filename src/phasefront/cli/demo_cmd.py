@@ -141,7 +141,8 @@ Files (in DIR, default out/demo): scene.toml, history.csv, summary.json, checkpo
 frames.pvd + frames_NNNNN.vtu (open frames.pvd in ParaView: Warp By Vector on 'displacement',
 colour by 'density'), pressure_displacement.png, spacetime.png (width-averaged density),
 front.png, profiles.png, maxwell.png, frames_density.png (last frame) and frames_density.gif;
-for the cell also front_depth.png, front_depth.csv (time, x, depth) and tongues.csv (time,
+for the cell also front_density.png (the frame with the front half way down),
+front_depth.png, front_depth.csv (time, x, depth) and tongues.csv (time,
 mean, std, range, tongue_width, complete).
 
 examples:
@@ -250,6 +251,8 @@ def run(args: argparse.Namespace) -> int:
                                    window_size=(480, 400) if args.quick else (800, 640),
                                    **_front_contour(result))
         extra.extend(written.values())
+        if scene.geometry.kind == "cell":
+            extra.append(_render_mid_front(result, out, (480, 400) if args.quick else (800, 640)))
         t_render = time.perf_counter() - t0
     print(report(result, out, extra))
     if tongues is not None:
@@ -276,6 +279,20 @@ def _front_contour(result: Any) -> dict[str, Any]:
     if result.scene.geometry.kind != "cell" or mx is None or not np.isfinite(mx.lam_L):
         return {}
     return {"front_field": "theta", "front_level": 0.5 * (float(mx.lam_L) + float(mx.lam_H))}
+
+
+def _render_mid_front(result: Any, out: Path, window_size: tuple[int, int]) -> Path:
+    """``front_density.png``: the density at the frame nearest to α = 1/2 (the front half way
+    down, its tongues visible; the last frame is all H), ram on top."""
+    from ..io.pvd import read_pvd
+    from ..viz.render import render_frame
+
+    h = result.history
+    t_half = float(h["time"][int(np.argmin(np.abs(h["alpha"] - 0.5)))])
+    frames = read_pvd(out / "frames.pvd")
+    t, vtu = min(frames, key=lambda f: abs(f[0] - t_half))
+    return render_frame(vtu, out / "front_density.png", title=f"t = {t:.4g} s, ram on top",
+                        window_size=window_size, **_front_contour(result))
 
 
 def _maxwell_of(scene: Any) -> Any:
