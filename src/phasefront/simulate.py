@@ -6,7 +6,8 @@ comment and one ``UserWarning`` naming ``material.energy``, see :mod:`phasefront
 ``history.csv`` (rewritten atomically every few seconds and at the end), ``summary.json``,
 ``checkpoint.npz`` (every
 ``numerics.checkpoint_every`` steps, at the end and on interruption), and with ``output.vtk``
-``frames.pvd`` + ``frames_NNNNN.vtu``. SIGINT/SIGTERM finish the current step, write everything
+``frames.pvd`` + ``frames_NNNNN.vtu``; with ``output.plots`` the standard plots (and for a 2D
+cell the front across the width, :func:`phasefront.viz.fronts.write_front_outputs`). SIGINT/SIGTERM finish the current step, write everything
 and return with ``stop_reason = "interrupted"`` (a second signal during the same step aborts at
 once with :class:`KeyboardInterrupt`, after flushing the history and frames; the checkpoint
 then is the last periodic one); ``run(scene, resume=True)`` continues from the checkpoint and
@@ -63,6 +64,19 @@ def build_model(scene: Scene) -> Model:
     from .plane import build_plane_model  # type: ignore[attr-defined]
 
     return build_plane_model(scene)
+
+
+_FAST2D_NOTED: list[bool] = []
+
+
+def _note_fast2d() -> None:
+    """Log once per process which fast-2D packages are missing and what is used instead."""
+    from .fastpath import fast2d_note
+
+    note = fast2d_note()
+    if note is not None and not _FAST2D_NOTED:
+        _FAST2D_NOTED.append(True)
+        log.warning(note)
 
 
 @contextlib.contextmanager
@@ -127,6 +141,8 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
         raise SceneError("output.directory", "resume needs a run directory")
     tic = _time.perf_counter()
     model = build_model(scene)
+    if scene.geometry.kind != "column":
+        _note_fast2d()
     record = record_scene(scene) if outdir is not None else None
     scene_toml = record.text if record is not None else ""
     if record is not None and record.warning:
@@ -229,6 +245,10 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
                 from .viz.plots import write_standard_plots
 
                 write_standard_plots(result, outdir)
+                if scene.geometry.kind == "cell" and result.snapshots:
+                    from .viz.fronts import write_front_outputs
+
+                    write_front_outputs(result, outdir)  # nothing without a transformation
             except ImportError as exc:  # matplotlib missing: the numbers are still written
                 log.warning("plots skipped: %s", exc)
     return result

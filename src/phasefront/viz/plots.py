@@ -147,6 +147,17 @@ def _MonotoneResistance(stored: Any, p_f: float, eps: float) -> Any:
     return _make_monotone_resistance()(stored, p_f, eps)
 
 
+def _full_maxwell(scene: Any, mx: Any) -> Any:
+    """``mx`` if it is a full :func:`phasefront.maxwell` result, else ``pf.maxwell(φ)`` of the
+    scene's energy (a 2D result carries only ``λ_L, λ_H, p_t``; φ is every model's Maxwell
+    data, physics.md §9)."""
+    if hasattr(mx, "batch_shape"):
+        return mx
+    from ..common_tangent import maxwell
+
+    return maxwell(scene.material.energy)
+
+
 def _reference_velocity(scene: Any) -> float | None:
     """The constant ram speed (m/s) of a velocity-controlled scene, else ``None``."""
     ram = scene.ram
@@ -199,7 +210,8 @@ def plot_pressure_displacement(result: Any, ax: Any = None, reference: bool = Tr
                        label=r"plateau $p_t + \eta v I/[\lambda]^2$" + f" = {plateau:.4g} Pa")
         elif c > 0:
             d = np.linspace(0.0, float(h["ram_displacement"].max()), 300)
-            ref = theory.sharp_interface_reference(_loading_energy(sc), mx, c, sc.geometry.height, d)
+            ref = theory.sharp_interface_reference(_loading_energy(sc), _full_maxwell(sc, mx), c,
+                                                   sc.geometry.height, d)
             ax.plot(1e3 * ref.d, ref.p_ram, color="C3", ls="-.", lw=1.2,
                     label=f"sharp-interface reference (c = {c:.3g} /m)")
     ax.set_xlabel("ram displacement $d$ (mm)")
@@ -207,7 +219,8 @@ def plot_pressure_displacement(result: Any, ax: Any = None, reference: bool = Tr
     if float(np.min(h["ram_pressure"])) < 0.5 * float(np.max(h["ram_pressure"])):
         ax.set_ylim(bottom=0.0)
     ax.legend(loc="best", fontsize=8)
-    ax.set_title("Ram pressure against displacement")
+    ax.set_title("Ram and bottom pressure against displacement" if c > 0
+                 else "Ram pressure against displacement")
     return ax
 
 
@@ -250,7 +263,9 @@ def plot_spacetime(result: Any, ax: Any = None, field: str = "rho") -> Any:
     ax.figure.colorbar(mesh, ax=ax, label=labels.get(field, field))
     ax.set_xlabel("time $t$ (s)")
     ax.set_ylabel("depth below the ram $X$ (mm)")
-    ax.set_title("Space–time density map")
+    two_d = np.asarray(result.snapshots[0].fields["X"]).ndim == 2
+    ax.set_title("Space–time map of the width-averaged density" if two_d and field == "rho"
+                 else "Space–time density map")
     return ax
 
 
@@ -282,7 +297,8 @@ def plot_front(result: Any, ax: Any = None) -> Any:
     if v is not None and mx is not None and c > 0:
         from .. import theory
 
-        ref = theory.sharp_interface_reference(_loading_energy(sc), mx, c, sc.geometry.height, d)
+        ref = theory.sharp_interface_reference(_loading_energy(sc), _full_maxwell(sc, mx), c,
+                                               sc.geometry.height, d)
         ok = ref.x_f > 0
         ax.plot(t[ok], 1e3 * (d[ok] + ref.x_f[ok]), color="C3", ls="-.", lw=1.2,
                 label="sharp-interface reference")
