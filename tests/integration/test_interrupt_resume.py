@@ -29,8 +29,10 @@ pytestmark = pytest.mark.timeout(300)
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: A 1D frictionless column with a little heterogeneity, VTK frames and periodic checkpoints:
-#: about 6 s on this machine (20 frames), long enough to be interrupted in the middle.
+#: A 1D frictionless column with a little heterogeneity, VTK frames and periodic checkpoints,
+#: long enough to be interrupted in the middle: 324 steps, about 2–3 s with the compiled column
+#: kernels (20 frames). The tight rtol gives the steps: at the default 2e-3 the compiled run
+#: (104 steps, ~1.5 s) could finish between its first checkpoint and the kill on a busy machine.
 SCENE = """\
 [geometry]
 height = 0.05
@@ -45,6 +47,7 @@ seed = 7
 
 [numerics]
 checkpoint_every = 40
+rtol = 5e-5
 
 [output]
 vtk = true

@@ -238,6 +238,12 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
             ds.dt_next = dt * grow
         elif grow < 1.0:  # a step clipped to an output time or breakpoint: never grow from it
             ds.dt_next = min(proposed, dt * grow)
+        if t_new == t_stop and np.any(stops[:-1] == t_stop):
+            # The ram's rate jumps at a breakpoint (loading → unloading): the step after it
+            # restarts from the initial step size, as at t = 0, instead of carrying the smooth
+            # loading step across the kink (one 0.1 s step across a reversal left a 4 % energy
+            # residual in the 2D stability matrix).
+            ds.dt_next = min(ds.dt_next, controls.dt_initial)
         row = new_row
         tic = _time.perf_counter()
         for tr in trackers:
