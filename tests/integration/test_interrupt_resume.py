@@ -30,13 +30,14 @@ pytestmark = pytest.mark.timeout(300)
 ROOT = Path(__file__).resolve().parents[2]
 
 #: A 1D frictionless column with a little heterogeneity, VTK frames and periodic checkpoints,
-#: long enough to be interrupted in the middle: 324 steps, about 2–3 s with the compiled column
-#: kernels (20 frames). The tight rtol gives the steps: at the default 2e-3 the compiled run
-#: (104 steps, ~1.5 s) could finish between its first checkpoint and the kill on a busy machine.
+#: long enough to be interrupted in the middle: 324 steps, about 3.5 s with the compiled column
+#: kernels (20 frames), ~2 s of it after the first checkpoint. At 800 elements and the default
+#: rtol 2e-3 the compiled run (104 steps, ~0.1 s of stepping after that checkpoint) finished
+#: between the checkpoint and the kill.
 SCENE = """\
 [geometry]
 height = 0.05
-elements = 800
+elements = 3200
 
 [ram]
 velocity = 0.001
