@@ -58,7 +58,7 @@ lateral_elements = 60
 
 [material]
 energy = { model = "ring_buckling" }
-shear_modulus = 1000.0  # above ~11 kPa the shear term makes the 2D response convex
+shear_modulus = 1000.0  # φ stays the uniaxial (die) energy; G ≤ 3.4 kPa keeps φ − W_s^uni convex outside the transformation
 
 [walls]
 friction = 0.01
