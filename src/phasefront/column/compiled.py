@@ -281,26 +281,10 @@ def diagnostics(model: Any, state: dict) -> dict[str, float]:
                          sh if sh is not None else _zeros(g.nodes), sh is not None,
                          *model.table, out)
     X_f, domains, x_f, length, stored, integral, lmin, lmax = out.tolist()
-    dissipated = (state["viscous_dissipation"] + state["wall_dissipation"]
-                  + state["resistance_dissipation"])
-    return {
-        "ram_displacement": state["d"],
-        "ram_pressure": state["P"],
-        "bottom_pressure": float(state["p"][-1]),
-        "front_position": x_f,
-        "front_reference": X_f,
-        "alpha": length / g.length,
-        "h_domains": domains,
-        "stored_energy": stored,
-        "ram_work": state["ram_work"],
-        "viscous_dissipation": state["viscous_dissipation"],
-        "wall_dissipation": state["wall_dissipation"],
-        "resistance_dissipation": state["resistance_dissipation"],
-        "energy_residual": state["ram_work"] - (stored - state["stored_energy0"]) - dissipated,
-        "mass_error": abs(integral - (g.length - state["d"])) / g.length,
-        "lam_min": lmin,
-        "lam_max": lmax,
-    }
+    from .row import history_row
+
+    return history_row(state, g.length, x_f, X_f, length / g.length, domains, stored, integral,
+                       lmin, lmax)
 
 
 def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any) -> Any:

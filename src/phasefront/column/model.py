@@ -405,33 +405,16 @@ class ColumnModel:
         if self.table is not None:
             return compiled.diagnostics(self, state)
         from ..diagnostics.front import front_crossings, h_fraction
+        from .row import history_row
 
         g = self.grid
         lam = state["lam"]
         X_f, domains = front_crossings(g.X, lam, self.lam_mid) if self.mx is not None else (0.0, 0)
         x_f = float(np.interp(X_f, g.X, g.cumulative(lam))) if X_f > 0 else 0.0
-        stored = self.stored_energy(lam)
-        dissipated = (state["viscous_dissipation"] + state["wall_dissipation"]
-                      + state["resistance_dissipation"])
-        residual = state["ram_work"] - (stored - state["stored_energy0"]) - dissipated
-        return {
-            "ram_displacement": state["d"],
-            "ram_pressure": state["P"],
-            "bottom_pressure": float(state["p"][-1]),
-            "front_position": x_f,
-            "front_reference": X_f,
-            "alpha": h_fraction(g.X, lam, self.lam_mid) / g.length if self.mx is not None else 0.0,
-            "h_domains": float(domains),
-            "stored_energy": stored,
-            "ram_work": state["ram_work"],
-            "viscous_dissipation": state["viscous_dissipation"],
-            "wall_dissipation": state["wall_dissipation"],
-            "resistance_dissipation": state["resistance_dissipation"],
-            "energy_residual": residual,
-            "mass_error": abs(g.integral(lam) - (g.length - state["d"])) / g.length,
-            "lam_min": float(lam.min()),
-            "lam_max": float(lam.max()),
-        }
+        alpha = h_fraction(g.X, lam, self.lam_mid) / g.length if self.mx is not None else 0.0
+        return history_row(state, g.length, x_f, X_f, alpha, float(domains),
+                           self.stored_energy(lam), g.integral(lam), float(lam.min()),
+                           float(lam.max()))
 
     def frame(self, state: State) -> Frame:
         g = self.grid
