@@ -259,6 +259,29 @@ def _progress_bar(total: int, show: bool | None) -> Any:
 
 
 # -- the sweep ---------------------------------------------------------------------------------
+def recorded_scene(scene: Scene) -> Scene:
+    """``scene`` itself when its energy has a scene-file form; otherwise the scene with the
+    energy sampled into a ``tabulated`` one (:func:`phasefront.scenes.record.record_scene`:
+    Maxwell data within 1e-6 relative), with a :class:`UserWarning` saying so. Workers receive
+    scenes as TOML text, so a :class:`~phasefront.energy.Custom` energy (numpy code) is swept
+    through its recorded table, as a run directory records it."""
+    import tomllib
+    import warnings
+
+    from .scenes import Scene
+    from .scenes.record import record_scene
+
+    try:
+        scene.material.energy.to_dict()
+        return scene
+    except TypeError:
+        pass
+    record = record_scene(scene)
+    warnings.warn(f"{record.warning}; every point of the sweep runs that energy",
+                  UserWarning, stacklevel=3)
+    return Scene.from_dict(tomllib.loads(record.text))
+
+
 def sweep(base_scene: Scene | Mapping[str, Any], grid: Mapping[str, Sequence[Any]],
           executor: Executor | None = None, directory: str | Path | None = None,
           progress: bool | None = None) -> SweepResults:
@@ -290,6 +313,10 @@ def sweep(base_scene: Scene | Mapping[str, Any], grid: Mapping[str, Sequence[Any
         A list of :class:`~phasefront.result.Result` in grid order, each with its ``scene``;
         ``.grid`` holds the grid.
 
+    An energy without a scene-file form (a :class:`~phasefront.energy.Custom`) is swept through
+    its sampled ``tabulated`` record (:func:`recorded_scene`, with a warning); the results'
+    scenes hold that record.
+
     Raises
     ------
     SceneError
@@ -302,6 +329,7 @@ def sweep(base_scene: Scene | Mapping[str, Any], grid: Mapping[str, Sequence[Any
 
     if isinstance(base_scene, Mapping):
         base_scene = Scene.from_dict(dict(base_scene))
+    base_scene = recorded_scene(base_scene)
     points = sweep_points(base_scene, grid)
     texts = [scene.to_toml() for _, scene in points]
     outdir = Path(directory) if directory is not None else None

@@ -449,3 +449,26 @@ def test_sweep_results_pickle(serial: tuple[SweepResults, Path]) -> None:
     results = pickle.loads(pickle.dumps(serial[0]))
     assert isinstance(results, SweepResults) and results.grid == serial[0].grid
     assert_same_run(results[3], serial[0][3])
+
+
+def test_custom_energy_sweeps_through_its_recorded_table() -> None:
+    """A Custom energy (numpy code, no scene-file form) is swept through its sampled record:
+    the sweep warns, and each point equals a plain run of the built-in energy it copies to the
+    record's tolerance (Maxwell data within 1e-6; here the pressures agree to
+    1e-8 of their peak)."""
+    from phasefront.energy import Custom
+
+    quartic = Quartic()
+    lo, hi = quartic.domain
+    custom = Custom(phi=quartic.phi, dphi=quartic.dphi, d2phi=quartic.d2phi,
+                    domain=(max(lo, 0.5), min(hi, 1.5)))
+    base = tiny_scene().to_dict()
+    base["material"]["energy"] = quartic
+    exact = pf.run(pf.Scene.from_dict(base)).history["ram_pressure"]
+    base["material"]["energy"] = custom
+    with pytest.warns(UserWarning, match="sampled into a tabulated energy"):
+        results = sweep(pf.Scene.from_dict(base), {"ram.velocity": [1e-4]})
+    assert type(results[0].scene.material.energy).__name__ != "Custom"
+    got = results[0].history["ram_pressure"]
+    assert got.shape == exact.shape
+    np.testing.assert_allclose(got, exact, rtol=1e-8, atol=1e-8 * np.max(np.abs(exact)))

@@ -14,7 +14,8 @@ quarter points of every interval)::
     |φ'_tab(λ) − φ'(λ)| ≤ rtol · max(|φ'(λ)|, P),   |φ_tab(λ) − φ(λ)| ≤ rtol · P · w,
     |φ''_tab(λ) − φ''(λ)| ≤ rtol_d2 · max(|φ''(λ)|, P/w)
 
-with ``P`` the pressure scale (``|p_t|`` of the whole energy, else ``max |φ'|`` over the domain)
+with ``P`` the pressure scale (``max(|p_t|, p_s,L − p_s,H)`` of the whole energy, the spinodal
+pressure span counting where ``p_t = 0``; else ``max |φ'|`` over the domain)
 and ``w`` the jump ``λ_L − λ_H`` (else the domain width); defaults ``rtol = 1e-8``, ``rtol_d2 =
 1e-7`` (the curvature matters too: the 2D models set their micromorphic penalty from ``min φ''``).
 The spline's errors in slope and curvature are ``O(Δλ³)`` and ``O(Δλ²)``, so each bisection
@@ -79,7 +80,10 @@ def _scale(energy: Energy) -> tuple[float, float]:
 
     try:
         mxs = maxwell_all(energy)
-        return (max(abs(float(m.p_t)) for m in mxs),
+        # |p_t| alone is no scale when a transformation sits at p_t = 0 (the default Quartic):
+        # the spinodal pressure span p_s,L − p_s,H is the nonconvex part's own scale.
+        return (max(max(abs(float(m.p_t)), float(m.p_spinodal_L - m.p_spinodal_H))
+                    for m in mxs),
                 max(float(m.lam_L - m.lam_H) for m in mxs))
     except (NoTransformation, ValueError, ArithmeticError):
         lo, hi = (float(v) for v in energy.domain)
