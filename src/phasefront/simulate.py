@@ -227,7 +227,8 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     profile: dict[str, float] = {"setup": _time.perf_counter() - tic}
     with _interruptible() as flag:
         ds, reason = drive(model, lambda t: ram.control(t), end_time, ram.breakpoints, out_times,
-                           controls, trackers, ds, should_stop=lambda: flag[0], profile=profile)
+                           controls, trackers, ds, should_stop=lambda: flag[0], profile=profile,
+                           schedule=ram.schedule())
     runtime = _time.perf_counter() - tic
     result = Result(scene=scene, history=history.arrays(), stop_reason=reason,
                     snapshots=snaps.snapshots, maxwell=getattr(model, "mx", None), runtime=runtime,

@@ -335,3 +335,55 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
     if prev is not None:
         new["lam_prev2"] = prev
     return StepOutcome(new, True, its, "", resid, finite=bool(np.isfinite(ram_work)))
+
+
+def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> Any:
+    """:meth:`.model.ColumnModel.step` with wall friction in one compiled call
+    (:func:`._march_kernel.janssen_step`, the step the march takes); the same outcome as the
+    numpy path."""
+    from ..stepping.model import StepOutcome
+
+    kern = _module("_march_kernel")
+    g = model.grid
+    n = g.nodes
+    prev = state.get("lam_prev")
+    lam_s = state.get("lam_s")
+    has_res = lam_s is not None and model.p_f > 0.0
+    sh, mx = model.shift, model.mx
+    lam, p, u, u_w_new = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    lam_s_new = np.empty(n)
+    res = np.empty(8)
+    fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale])
+    code = kern.janssen_step(state["lam"], prev if prev is not None else state["lam"],
+                             prev is not None, float(state["dt"]), float(dt), model.order == 2,
+                             control.kind == "displacement", float(control.value), state["p"],
+                             state["u"], float(state["d"]),
+                             lam_s if lam_s is not None else _zeros(n), has_res,
+                             model.p_f > 0.0 and mx is not None,
+                             mx.lam_H if mx is not None else 0.0,
+                             mx.lam_L if mx is not None else 1.0,
+                             sh if sh is not None else _zeros(n), sh is not None, state["u_w"],
+                             g.weights, model._kd, model._fused_fp, fj,
+                             model.scene.numerics.max_newton, *model.table, lam, p, u, lam_s_new,
+                             u_w_new, res)
+    its, resid = int(res[4]), float(res[5])
+    if code != 0:
+        return StepOutcome(None, False, its, REASONS[code] if code < 6 else "nan", resid)
+    P, d = float(res[0]), float(res[1])
+    ram_work = state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"])
+    if not np.isfinite(ram_work):
+        return StepOutcome(None, False, its, "nan", resid)
+    new = {
+        "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
+        "lam_prev": state["lam"], "u_prev": state["u"], "ram_work": ram_work,
+        "viscous_dissipation": state["viscous_dissipation"] + float(res[2]),
+        "wall_dissipation": state["wall_dissipation"] + float(res[7]),
+        "resistance_dissipation": state["resistance_dissipation"] + float(res[3]),
+        "stored_energy0": state["stored_energy0"],
+    }
+    if lam_s is not None:
+        new["lam_s"] = lam_s_new if has_res else lam_s
+    new["u_w"] = u_w_new
+    if prev is not None:
+        new["lam_prev2"] = prev
+    return StepOutcome(new, True, its, "", resid, finite=True)

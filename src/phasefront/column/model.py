@@ -240,6 +240,16 @@ class ColumnModel:
         # Δt* = Δt (1+ω)/(1+2ω) ≥ Δt/2 for BDF2 with ω ≤ 2: allow Δt up to 1.5 Δt*.
         return dt_eff * (1.5 if self.order == 2 else 1.0)
 
+    def marcher(self, controls: object, schedule: object, stops: Array, outs: Array,
+                end_time: float) -> object | None:
+        """The compiled march of a run (:class:`.march.ColumnMarch`: the driver's loop many
+        steps per call) on the compiled path; ``None`` on the numpy path."""
+        if self.table is None or schedule is None:
+            return None
+        from .march import ColumnMarch
+
+        return ColumnMarch(self, controls, schedule, stops, outs, end_time)
+
     def resistance_lower(self, lam_n: Array) -> Array | float:
         """Lower bound ``b = −χ(λ_n)`` of the friction resistance (see :mod:`.local`)."""
         if self.p_f == 0.0 or self.mx is None:
@@ -256,8 +266,10 @@ class ColumnModel:
         return max(self.scene.numerics.newton_tol, floor / self.p_scale)
 
     def step(self, state: State, t: float, dt: float, control: Control) -> StepOutcome:
-        if self.table is not None and self.c == 0.0:
-            return compiled.frictionless_step(self, state, t, dt, control)
+        if self.table is not None:  # one compiled call per step
+            if self.c == 0.0:
+                return compiled.frictionless_step(self, state, t, dt, control)
+            return compiled.janssen_step(self, state, t, dt, control)
         g = self.grid
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)

@@ -6,7 +6,8 @@
 - :class:`RamPressure`: constant ``p`` or piecewise-linear ``p(t)`` from ``[[t, p], ...]``.
 
 Each gives :meth:`control` at a time (a :class:`~phasefront.stepping.model.Control`), the run's
-``end_time`` and its ``breakpoints`` (times the driver must hit exactly).
+``end_time``, its ``breakpoints`` (times the driver must hit exactly) and its :meth:`schedule`:
+the same control as a :class:`Schedule`, the form a compiled march evaluates in its kernel.
 """
 
 from __future__ import annotations
@@ -17,7 +18,24 @@ import numpy as np
 
 from ..stepping.model import Control
 
-__all__ = ["RamVelocity", "RamHistory", "RamPressure", "RamProtocol", "ram_from_scene"]
+__all__ = ["RamVelocity", "RamHistory", "RamPressure", "RamProtocol", "Schedule",
+           "ram_from_scene"]
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """A ram control as data: ``mode`` 0 ``offset + values[0]·t`` (constant speed), 1
+    ``offset + f(t)`` (displacement table), 2 ``f(t)`` (pressure table), ``f`` piecewise linear
+    through ``(times, values)`` and constant beyond its ends (:func:`_interp`)."""
+
+    mode: int
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+    offset: float = 0.0
+
+    @property
+    def kind(self) -> str:
+        return "pressure" if self.mode == 2 else "displacement"
 
 
 @dataclass(frozen=True)
@@ -38,6 +56,9 @@ class RamVelocity:
 
     def control(self, t: float) -> Control:
         return Control("displacement", self.d0 + self.velocity * t, self.velocity)
+
+    def schedule(self) -> Schedule:
+        return Schedule(0, (0.0,), (self.velocity,), self.d0)
 
 
 @dataclass(frozen=True)
@@ -67,6 +88,9 @@ class RamHistory(_PiecewiseLinear):
         d, rate = _interp(t, self.times, self.values)
         return Control("displacement", self.d0 + d, rate)
 
+    def schedule(self) -> Schedule:
+        return Schedule(1, self.times, self.values, self.d0)
+
 
 @dataclass(frozen=True)
 class RamPressure(_PiecewiseLinear):
@@ -74,6 +98,9 @@ class RamPressure(_PiecewiseLinear):
 
     def control(self, t: float) -> Control:
         return Control("pressure", *_interp(t, self.times, self.values))
+
+    def schedule(self) -> Schedule:
+        return Schedule(2, self.times, self.values)
 
 
 RamProtocol = RamVelocity | RamHistory | RamPressure

@@ -137,20 +137,32 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
           breakpoints: Sequence[float], output_times: Sequence[float], controls: StepControls,
           trackers: Sequence[Tracker], ds: DriverState,
           should_stop: Callable[[], bool] = lambda: False,
-          profile: dict[str, float] | None = None) -> tuple[DriverState, str]:
+          profile: dict[str, float] | None = None,
+          schedule: Any = None) -> tuple[DriverState, str]:
     """Run the loop from ``ds`` to ``end_time``; returns the final driver state and stop reason.
 
     ``output_times`` must be increasing; ``ds.output_index`` is the next one to hit. A fresh run
-    reports its initial state as output 0 before calling this function.
+    reports its initial state as output 0 before calling this function. ``schedule``: the
+    ram's piecewise-linear form behind ``control_at``
+    (:class:`phasefront.loading.ram.Schedule`), if it has one; a model with a
+    ``marcher(controls, schedule, stops, outs, end_time)`` that returns a march then runs the
+    loop in compiled chunks (:func:`_march_loop`), the same steps as :func:`_loop`.
     """
     prof = profile if profile is not None else {}
     stops = np.unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
     outs = np.asarray(output_times, float)
     row = _row(model, ds, 0.0, 0)
     reason = ""
+    make = getattr(model, "marcher", None)
+    marcher = (make(controls, schedule, stops, outs, end_time)
+               if make is not None and schedule is not None else None)
     try:
-        reason, row = _loop(model, control_at, end_time, stops, outs, controls, trackers, ds,
-                            should_stop, prof, row)
+        if marcher is not None:
+            reason, row = _march_loop(marcher, end_time, controls, trackers, ds, should_stop,
+                                      prof, row)
+        else:
+            reason, row = _loop(model, control_at, end_time, stops, outs, controls, trackers,
+                                ds, should_stop, prof, row)
     except BaseException as exc:
         # A bug or an interrupt we could not defer: keep what was computed, then re-raise.
         reason = f"error: {type(exc).__name__}: {exc}"
@@ -259,4 +271,79 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
             if end is not None:
                 end(ds, row)
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
+    return reason, row
+
+
+#: wall time (s) a marched chunk aims at: ``should_stop`` (Ctrl-C) is honoured within about it
+_CHUNK_S = 0.05
+
+
+def _march_loop(marcher: Any, end_time: float, controls: StepControls,
+                trackers: Sequence[Tracker], ds: DriverState, should_stop: Callable[[], bool],
+                prof: dict[str, float], row: dict[str, float]) -> tuple[str, dict[str, float]]:
+    """:func:`_loop` with the steps taken by the model's compiled march, a chunk per call.
+
+    The march takes the steps, cuts and rejections of :func:`_loop` and returns at output
+    times, on a stop condition and after a bounded number of accepted steps (sized to about
+    :data:`_CHUNK_S` of wall time, and never beyond the step at which a tracker's optional
+    ``step_budget(ds)`` says it needs the complete state, e.g. a checkpoint every N steps).
+    Its rows are then fed to the trackers in order, with its cut events interleaved as they
+    happened; ``on_output`` and ``on_step_end`` see the complete driver state of the chunk's
+    last step (``on_step`` of the earlier rows sees the right ``ds.step`` and events, the
+    chunk's final ``ds.state``). ``should_stop`` is checked between chunks.
+    """
+    budgets = [b for b in (getattr(tr, "step_budget", None) for tr in trackers) if b is not None]
+    chunk = 8
+    reason = ""
+    while True:
+        t = float(ds.state["t"])
+        if t >= end_time * (1.0 - 1e-12):
+            reason = "completed"
+            break
+        if ds.step >= controls.max_steps:
+            reason = f"max_steps: {controls.max_steps} steps before t = {end_time:g} s"
+            break
+        if should_stop():
+            reason = "interrupted"
+            break
+        budget = max(1, min([chunk] + [int(b(ds)) for b in budgets]))
+        step0, failures0 = ds.step, ds.failures
+        tic = _time.perf_counter()
+        rows, cuts, code = marcher.run(ds, budget)
+        spent = _time.perf_counter() - tic
+        prof["step"] = prof.get("step", 0.0) + spent
+        if rows:
+            chunk = int(min(4096, max(4, _CHUNK_S * len(rows) / max(spent, 1e-9))))
+        tic = _time.perf_counter()
+        step_end, ci = ds.step, 0
+        for j, new_row in enumerate(rows + [None]):
+            while ci < len(cuts) and (new_row is None or cuts[ci]["before"] <= j):
+                cut = cuts[ci]
+                if failures0 + ci + 1 <= 200:  # keep the record bounded, as _cut
+                    ds.events.append({"kind": "step_cut", "time": cut["time"], "dt": cut["dt"],
+                                      "reason": cut["reason"], "iterations": cut["iterations"],
+                                      "residual": cut["residual"]})
+                ci += 1
+            if new_row is None:
+                break
+            ds.step = step0 + j + 1
+            row = new_row
+            for tr in trackers:
+                tr.on_step(ds, row)
+        ds.step = step_end
+        if rows:
+            if code == "output":
+                for tr in trackers:
+                    tr.on_output(ds, row)
+                ds.output_index += 1
+            for tr in trackers:
+                end = getattr(tr, "on_step_end", None)
+                if end is not None:
+                    end(ds, row)
+        prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
+        if code == "failed":
+            c = cuts[-1]
+            reason = (f"step failed: {c['reason']} at t = {c['time']:.6g} s (Δt = {c['dt']:.3g} "
+                      f"s, residual {c['residual']:.3g})")
+            break
     return reason, row

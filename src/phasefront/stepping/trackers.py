@@ -313,6 +313,11 @@ class CheckpointTracker:
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
+    def step_budget(self, ds: DriverState) -> int:
+        """Accepted steps until the next checkpoint by steps (a marched run returns to the
+        driver there, so the checkpoint is taken at the same step as in the per-step loop)."""
+        return self.every - ds.step % self.every if self.every else 1 << 30
+
     def on_step_end(self, ds: DriverState, row: dict[str, float]) -> None:
         """Periodic checkpoints, after the step's outputs (frame, snapshot, output index)."""
         if (self.every and ds.step % self.every == 0) or (
