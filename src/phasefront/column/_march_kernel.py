@@ -83,16 +83,20 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
     """One step with wall friction as :meth:`.model.ColumnModel.step` takes it on the compiled
     path (history point, tolerance, predictor, Newton with its retry from the old state,
     :func:`._step_kernel.advance`). ``fp`` as :func:`._frictionless_kernel.fused_step`'s,
-    ``fj = [c, slip, ε_push]``. Writes ``λ, p, u, λ_s, u_w`` and ``res = [P, d, viscous,
+    ``fj = [c, slip, ε_push, 2.0]``. Writes ``λ, p, u, λ_s, u_w`` and ``res = [P, d, viscous,
     resistance, iterations, max|r|, Δt*, wall]``; returns the reason code (0, or 6: not
     finite)."""
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
+    # x ** two with a run-time exponent calls libm's pow, as Python's x ** 2 does; a literal
+    # 2 compiles to x * x, which differs from it by an ulp now and then (and that ulp, in the
+    # history point, moves a step of a rejection-rich run by 1e-12)
+    two = fj[3]
     lam_star = np.empty(n)
     if bdf2 and dt_n > 0.0 and has_prev:
         om = dt / dt_n
-        a = (1 + om) ** 2 / (1 + 2 * om)
+        a = (1 + om) ** two / (1 + 2 * om)
         b = om * om / (1 + 2 * om)
         dt_eff = dt * (1 + om) / (1 + 2 * om)
         for i in range(n):
@@ -101,7 +105,7 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
         dt_eff = dt
         for i in range(n):
             lam_star[i] = lam_n[i]
-    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**2)
+    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
     tol = max(ntol, floor / p_scale)
     guess = np.empty(n)
     moved = False
@@ -198,7 +202,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
     accepted step is at the output ``outs[iv[OUT_I]]``, ``COMPLETED``, ``MAX_STEPS``,
     ``FAILED``: ``Δt`` cut below ``Δt_min``). ``counts = [rows, cuts]`` written.
 
-    ``fp`` as :func:`._frictionless_kernel.fused_step`'s; ``fj = [c, slip, ε_push, λ_H, λ_L,
+    ``fp`` as :func:`._frictionless_kernel.fused_step`'s; ``fj = [c, slip, ε_push, 2, λ_H, λ_L,
     front level, E_stored,0]``; ``ctl = [rtol, Δt_initial, Δt_max, Δt_min, end time, control
     offset]``; ``ip = [max Newton, order, rms, shift, λ_s, resistance, wall friction, Maxwell
     data, window, control mode, displacement, max steps, budget]``; ``stops`` the sorted
@@ -214,7 +218,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
     bdf2 = order == 2
     expo = 1.0 / (1.0 + order)
     f_lim = 1.5 if order == 2 else 1.0
-    level, stored0 = fj[5], fj[6]
+    level, stored0 = fj[6], fj[7]
     nouts = outs.shape[0]
     nstops = stops.shape[0]
     maxcuts = cuts.shape[0]
@@ -265,14 +269,14 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         dt_n = S[head, DT]
         if has_uw:
             c = janssen_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, disp, cval, Pr[head],
-                             Ur[head], S[head, D], LSr[head], has_res, window, fj[3], fj[4],
+                             Ur[head], S[head, D], LSr[head], has_res, window, fj[4], fj[5],
                              shift, has_shift, UWr[head], m, kd, fp, fj, max_it, kinds, params,
                              factors, knots, coefs, Lr[tr], Pr[tr], Ur[tr], LSr[tr], UWr[tr],
                              res)
             wall = res[7]
         else:
             c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, disp, cval, S[head, P],
-                           S[head, D], LSr[head], has_res, window, fj[3], fj[4], shift,
+                           S[head, D], LSr[head], has_res, window, fj[4], fj[5], shift,
                            has_shift, m, kd, fp, max_it, kinds, params, factors, knots, coefs,
                            Lr[tr], Ur[tr], LSr[tr], res)
             wall = 0.0

@@ -353,7 +353,7 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
     lam, p, u, u_w_new = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     lam_s_new = np.empty(n)
     res = np.empty(8)
-    fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale])
+    fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale, 2.0])
     code = kern.janssen_step(state["lam"], prev if prev is not None else state["lam"],
                              prev is not None, float(state["dt"]), float(dt), model.order == 2,
                              control.kind == "displacement", float(control.value), state["p"],

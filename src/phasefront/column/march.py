@@ -47,7 +47,7 @@ class ColumnMarch:
         mx = model.mx
         self.has_ls = model.p_f > 0.0  # λ_s exists exactly with a friction resistance
         self.has_uw = model.c > 0.0
-        self.fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale,
+        self.fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale, 2.0,
                             mx.lam_H if mx is not None else 0.0, mx.lam_L if mx is not None else 1.0,
                             model.lam_mid if mx is not None else 0.0, 0.0])
         self.ctl = np.array([controls.rtol, controls.dt_initial, controls.dt_max, controls.dt_min,
@@ -98,7 +98,7 @@ class ColumnMarch:
                 self.LS[j] = s["lam_s"]
             if self.has_uw:
                 self.UW[j] = s["u_w"]
-        self.fj[6] = float(st["stored_energy0"])
+        self.fj[7] = float(st["stored_energy0"])
         self.iv[0], self.iv[1] = 0, nlev
 
     def _level(self, j: int) -> dict[str, Any]:
@@ -114,7 +114,7 @@ class ColumnMarch:
             out["lam_prev"] = self.L[(slot - 1) % k].copy()
             out["u_prev"] = self.U[(slot - 1) % k].copy()
         out.update(ram_work=s[4], viscous_dissipation=s[5], wall_dissipation=s[6],
-                   resistance_dissipation=s[7], stored_energy0=float(self.fj[6]))
+                   resistance_dissipation=s[7], stored_energy0=float(self.fj[7]))
         if self.has_ls:
             out["lam_s"] = self.LS[slot].copy()
         if self.has_uw:
