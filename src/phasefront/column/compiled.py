@@ -11,6 +11,9 @@ column runs on the numpy path, which evaluates φ once and φ', φ'' once per tr
 vectorised over the nodes. The two paths agree to rounding (``tests/unit/test_column_kernels.py``,
 ``tests/verification/test_column_kernel_agreement.py``).
 
+A step is one compiled call on this path (:func:`frictionless_step`, :func:`janssen_step`), and
+a whole run can be one compiled march of the driver's loop (:mod:`.march`).
+
 numba is imported only when a compiled kernel is first called (``import phasefront`` loads no
 numba); the kernels are compiled on first use and cached on disk (``cache=True``).
 """
@@ -214,48 +217,6 @@ def max_step(model: Any, state: dict, dt: float) -> float:
     f = 1.5 if model.order == 2 else 1.0
     return float(_steps().spinodal_limit(state["lam"], g.weights, model._kd, model.kappa, g.h,
                                          model.eta, float(dt), f, *model.table))
-
-
-def advance(model: Any, state: dict, t: float, dt: float, lam: Array, p: Array, u: Array | None,
-            d: float, P: float, lam_star: Array, dt_eff: float,
-            lower: Array | float) -> dict | None:
-    """:meth:`.model.ColumnModel._advance` with the budget and internal variables from one
-    compiled pass (``u is None``: frictionless, ``u = d + ∫(λ − 1)`` computed there); ``None``
-    when something is not finite."""
-    g = model.grid
-    n = g.nodes
-    lam_s = state.get("lam_s")
-    has_res = lam_s is not None and model.p_f > 0.0
-    uniform = u is None
-    if uniform:
-        u = np.empty(n)
-    lam_s_new = np.empty(n if has_res else 1)
-    u_w = state.get("u_w")
-    u_w_new = np.empty(n if u_w is not None else 1)
-    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
-    visc, resist, wall, finite = _steps().advance(
-        lam, state["lam"], lam_star, dt_eff, g.weights, g.h, model.eta,
-        lam_s if lam_s is not None else _zeros(n), lw, model.p_f, model.law.w, has_res, p, u,
-        state["u"], u_w if u_w is not None else _zeros(n), model.c if u_w is not None else 0.0,
-        model.slip, PUSH_SCALE * model.p_scale, uniform, d, lam_s_new, u_w_new)
-    ram_work = state["ram_work"] + 0.5 * (P + state["P"]) * (d - state["d"])
-    if not (finite and np.isfinite(ram_work) and np.isfinite(P) and np.isfinite(d)):
-        return None
-    new = {
-        "t": t, "dt": dt, "lam": lam, "p": p, "u": u, "d": d, "P": P,
-        "lam_prev": state["lam"], "u_prev": state["u"], "ram_work": ram_work,
-        "viscous_dissipation": state["viscous_dissipation"] + visc,
-        "wall_dissipation": state["wall_dissipation"] + wall,
-        "resistance_dissipation": state["resistance_dissipation"] + resist,
-        "stored_energy0": state["stored_energy0"],
-    }
-    if lam_s is not None:
-        new["lam_s"] = lam_s_new if has_res else lam_s
-    if u_w is not None:
-        new["u_w"] = u_w_new
-    if "lam_prev" in state:
-        new["lam_prev2"] = state["lam_prev"]
-    return new
 
 
 def error_estimate(model: Any, new: dict, old: dict, older: dict | None) -> float:

@@ -33,7 +33,7 @@ from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from . import compiled
-from .compiled import REASONS, use_compiled
+from .compiled import use_compiled
 from .frictionless import solve_frictionless_step
 from .grid import Grid
 from .janssen import PUSH_SCALE, solve_janssen_step, wall_friction, wall_sign
@@ -296,9 +296,6 @@ class ColumnModel:
             P = float(res.z[g.nodes]) if control.kind == "displacement" else control.value
             d = g.integral(1.0 - lam) if control.kind == "pressure" else control.value
             p = np.full(g.nodes, P)
-            if self.table is not None:
-                return self._advance_compiled(state, t, dt, lam, p, None, d, P, lam_star,
-                                              dt_eff, lower, res)
             u = d + g.cumulative(lam - 1.0)
         else:
             d_guess = control.value if control.kind == "displacement" else state["d"]
@@ -314,61 +311,22 @@ class ColumnModel:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
             P, d = float(p[0]), float(u[0])
-            if self.table is not None:
-                return self._advance_compiled(state, t, dt, lam, p, u, d, P, lam_star, dt_eff,
-                                              lower, res)
         new = self._advance(state, t, dt, lam, p, u, d, P)
         return StepOutcome(new, True, res.iterations, "", res.residual)
 
     def _frictionless(self, lam_star: Array, lam_s: Array | None, guess: Array, P_guess: float,
                       dt_eff: float, control: Control, tol: float, max_it: int,
                       lower: Array | float) -> NewtonResult:
-        """One frictionless Newton solve on the selected path (numpy or compiled)."""
-        g = self.grid
-        if self.table is None:
-            return solve_frictionless_step(g, self.law, self.kappa, lam_star, lam_s, guess,
-                                           P_guess, dt_eff, control, self.p_scale, tol, max_it,
-                                           self.domain, lower)
-        n, m = g.nodes, g.weights
-        displacement = control.kind == "displacement"
-        z0 = np.empty(n + 1)
-        z0[:n] = guess
-        z0[n] = P_guess if displacement else control.value
-        if displacement:  # project onto the constraint, as the numpy path
-            z0[:n] += (np.dot(m, 1.0 - z0[:n]) - control.value) / np.sum(m)
-        fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
-                       tol, self.domain[0], self.domain[1], control.value])
-        z, code, its, r = compiled.frictionless_newton(self.table, z0, m, self._kd, lam_star,
-                                              self.shift, lam_s, lower, fp, displacement,
-                                              max_it)
-        return NewtonResult(z, code == 0, its, r, REASONS[code])
+        """One frictionless Newton solve on the numpy path."""
+        return solve_frictionless_step(self.grid, self.law, self.kappa, lam_star, lam_s, guess,
+                                       P_guess, dt_eff, control, self.p_scale, tol, max_it,
+                                       self.domain, lower)
 
     def _janssen(self, hist: dict, guess: dict, dt_eff: float, control: Control, tol: float,
                  max_it: int) -> NewtonResult:
-        """One Newton solve with wall friction on the selected path (numpy or compiled)."""
-        g = self.grid
-        if self.table is None:
-            return solve_janssen_step(g, self.law, self.kappa, self.c, self.slip, hist, guess,
-                                      dt_eff, control, self.p_scale, tol, max_it, self.domain)
-        n = g.nodes
-        z0 = np.empty(3 * n)
-        z0[0::3], z0[1::3], z0[2::3] = guess["lam"], guess["p"], guess["u"]
-        fp = np.array([g.h, self.kappa, self.eta, dt_eff, self.p_f, self.law.w, self.p_scale,
-                       tol, self.domain[0], self.domain[1], control.value, self.c, self.slip,
-                       PUSH_SCALE * self.p_scale])
-        z, code, its, r = compiled.janssen_newton(self.table, z0, g.weights, self._kd, hist["lam"],
-                                         self.shift, hist["lam_s"], hist["lower"], hist["u_w"],
-                                         fp, control.kind == "displacement", max_it)
-        return NewtonResult(z, code == 0, its, r, REASONS[code])
-
-    def _advance_compiled(self, state: State, t: float, dt: float, lam: Array, p: Array,
-                          u: Array | None, d: float, P: float, lam_star: Array, dt_eff: float,
-                          lower: Array | float, res: NewtonResult) -> StepOutcome:
-        """The step's outcome on the compiled path (the new state checked finite there)."""
-        new = compiled.advance(self, state, t, dt, lam, p, u, d, P, lam_star, dt_eff, lower)
-        if new is None:
-            return StepOutcome(None, False, res.iterations, "nan", res.residual)
-        return StepOutcome(new, True, res.iterations, "", res.residual, finite=True)
+        """One Newton solve with wall friction on the numpy path."""
+        return solve_janssen_step(self.grid, self.law, self.kappa, self.c, self.slip, hist,
+                                  guess, dt_eff, control, self.p_scale, tol, max_it, self.domain)
 
     def _advance(self, state: State, t: float, dt: float, lam: Array, p: Array, u: Array,
                  d: float, P: float) -> State:

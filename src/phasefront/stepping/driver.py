@@ -17,6 +17,12 @@ exception is a bug: the trackers are still finished (history, frames and checkpo
 
 Everything that decides the next step lives in :class:`DriverState` (including whether the last
 attempt was rejected), so a run resumed from a checkpoint of it takes exactly the same steps.
+
+A model may offer a compiled twin of this loop (``model.marcher(...)``, the compiled column's
+:mod:`phasefront.column.march`): :func:`drive` then runs the same steps in chunks of many steps
+per call and replays their history rows and cut events to the trackers
+(:func:`_march_loop`); this module stays the definition of what a step is, and the twin is
+tested to take bit-identical steps (``tests/verification/test_column_march.py``).
 """
 
 from __future__ import annotations
