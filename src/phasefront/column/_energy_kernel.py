@@ -6,6 +6,7 @@ operation, the numpy reference it is named after, so both paths agree to roundin
 
 - :func:`energy_arrays` — ``(φ, φ', φ'')`` over the nodes of an energy flattened into a term
   table by :func:`phasefront.column.compiled.energy_table` (``Σ_k a_k φ_k``; kinds below);
+  :func:`energy_derivs` the same ``(φ', φ'')`` without ``φ``;
 - :func:`rounded_clip_point` — :func:`phasefront.column.local.rounded_clip`;
 - :func:`stress_point` — :meth:`.local.LocalLaw.stress` and :meth:`~.local.LocalLaw.potential`
   at one node.
@@ -23,7 +24,7 @@ from typing import Any
 
 import numba
 
-__all__ = ["energy_arrays", "rounded_clip_point", "clip_between_point", "stress_point"]
+__all__ = ["energy_arrays", "energy_derivs", "rounded_clip_point", "clip_between_point", "stress_point"]
 
 _B = 0.05  # as phasefront.column.local._B
 
@@ -158,6 +159,50 @@ def energy_arrays(lam: Any, n: int, kinds: Any, params: Any, factors: Any, knots
     reference's order of summation)."""
     for k in range(kinds.shape[0]):
         _term_arrays(kinds[k], params, k, factors[k], lam, n, knots, coefs, phi, d1, d2, k == 0)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _term_derivs(kind: int, params: Any, k: int, f: float, lam: Any, n: int, knots: Any,
+                 coefs: Any, d1: Any, d2: Any, first: bool) -> None:
+    """:func:`_term_arrays` without ``φ`` (the same ``φ'``, ``φ''`` to the bit; no logarithm)."""
+    p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
+    for i in range(n):
+        x = lam[i]
+        if kind == 3:
+            x1 = x - p1
+            x2 = x - p2
+            b = 2 * p0 * x1 * x2 * (x1 + x2) + params[k, 3]
+            c = 2 * p0 * (x1**2 + 4 * x1 * x2 + x2**2)
+        elif kind == 0:
+            y = (x - p1) / (1 - p1)
+            if y > 0.0:
+                b = p0 * (1 - p1) * (1 - 1 / y)
+                c = p0 / y**2
+            else:
+                b = c = math.nan
+        elif kind == 1:
+            t = math.tanh((p1 - x) / p2)
+            b = 0.5 * p0 / p2 * (1 - t**2)
+            c = p0 / p2**2 * t * (1 - t**2)
+        else:
+            _, b, c = _term_point(kind, params, k, x, knots, coefs)
+        if f != 1.0:
+            b, c = f * b, f * c
+        if first:
+            d1[i] = b
+            d2[i] = c
+        else:
+            d1[i] = d1[i] + b
+            d2[i] = d2[i] + c
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def energy_derivs(lam: Any, n: int, kinds: Any, params: Any, factors: Any, knots: Any,
+                  coefs: Any, d1: Any, d2: Any) -> None:
+    """``φ'``, ``φ''`` of :func:`energy_arrays` (bit for bit) without ``φ``: what a Newton
+    iteration needs."""
+    for k in range(kinds.shape[0]):
+        _term_derivs(kinds[k], params, k, factors[k], lam, n, knots, coefs, d1, d2, k == 0)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

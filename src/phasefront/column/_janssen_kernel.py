@@ -15,7 +15,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from ._energy_kernel import energy_arrays, rounded_clip_point, stress_point
+from ._energy_kernel import energy_derivs, rounded_clip_point, stress_point
 
 __all__ = ["janssen_newton", "band_solve"]
 
@@ -24,58 +24,113 @@ W = 2 * KL + KU + 1  # band row width with the fill-in of partial pivoting
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
 
+@numba.njit(**_NJ, inline="always")
+def _eliminate(a: Any, o: int, l: float, c1: float, c2: float, c3: float, c4: float, c5: float,
+               c6: float, c7: float) -> None:
+    """Row update ``a[o + j] −= l c_j`` over the fill width; ``a[o]`` (the eliminated entry) ← 0."""
+    a[o] = 0.0
+    a[o + 1] -= l * c1
+    a[o + 2] -= l * c2
+    a[o + 3] -= l * c3
+    a[o + 4] -= l * c4
+    a[o + 5] -= l * c5
+    a[o + 6] -= l * c6
+    a[o + 7] -= l * c7
+
+
 @numba.njit(**_NJ)
 def band_solve(A: Any, b: Any) -> bool:
     """Solve ``A x = b`` in place (``b`` ← ``x``); ``A[i, j − i + KL]`` holds row ``i``
-    (columns ``i − KL … i + KU + KL``), overwritten by the factors. Gaussian elimination with
-    partial pivoting; each row's last nonzero column is tracked so the structural zeros of the
-    band cost nothing. False if singular."""
+    (columns ``i − KL … i + KU + KL``, C-contiguous, entries past column ``n − 1`` zero),
+    overwritten by the factors. Gaussian elimination with partial pivoting (LAPACK ``gbsv``'s
+    pivot choice: the first largest ``|a|`` of the column).
+
+    Every row update runs over the full fill width ``KU + KL`` with fixed bounds, the pivot row
+    held in registers (no per-row bookkeeping of the last nonzero, no test for a zero
+    multiplier): the extra terms are exact zeros (``a − l·0 = a``), so the factors and the
+    solution are the same to the last bit as when skipping them. Away from the last ``KL`` rows
+    the pivot search and the ``KL`` row updates are unrolled. False if singular."""
     n = b.shape[0]
-    last = np.empty(n, dtype=np.int64)  # last nonzero column of each row
-    for i in range(n):
-        j = min(i + KU, n - 1)
-        while j > i and A[i, j - i + KL] == 0.0:
-            j -= 1
-        last[i] = j
+    a = A.ravel()  # a view: row i, column j at a[i W + j − i + KL]
+    s = W - 1      # step from (r, column k) to (r + 1, column k)
     for k in range(n):
-        rmax = min(k + KL + 1, n)
-        p = k
-        best = abs(A[k, KL])
-        for r in range(k + 1, rmax):
-            v = abs(A[r, k - r + KL])
+        kb = k * W + KL  # the diagonal entry of row k
+        inner = k + KL < n
+        if inner:
+            best = abs(a[kb])
+            q = 0
+            v = abs(a[kb + s])
             if v > best:
                 best = v
-                p = r
+                q = 1
+            v = abs(a[kb + 2 * s])
+            if v > best:
+                best = v
+                q = 2
+            v = abs(a[kb + 3 * s])
+            if v > best:
+                best = v
+                q = 3
+            v = abs(a[kb + 4 * s])
+            if v > best:
+                best = v
+                q = 4
+        else:
+            best = abs(a[kb])
+            q = 0
+            for r in range(1, n - k):
+                v = abs(a[kb + r * s])
+                if v > best:
+                    best = v
+                    q = r
         if best == 0.0 or not math.isfinite(best):
             return False
-        if p != k:
-            jmax = max(last[k], last[p]) + 1
-            for j in range(k, jmax):
-                t = A[k, j - k + KL]
-                A[k, j - k + KL] = A[p, j - p + KL]
-                A[p, j - p + KL] = t
+        if q != 0:
+            pb = kb + q * s  # row k + q from column k on
+            for j in range(KU + KL + 1):
+                t = a[kb + j]
+                a[kb + j] = a[pb + j]
+                a[pb + j] = t
             t = b[k]
-            b[k] = b[p]
-            b[p] = t
-            lt = last[k]
-            last[k] = last[p]
-            last[p] = lt
-        inv = 1.0 / A[k, KL]
-        jk = last[k] + 1
-        for r in range(k + 1, rmax):
-            l = A[r, k - r + KL] * inv
-            if l != 0.0:
-                A[r, k - r + KL] = 0.0
-                for j in range(k + 1, jk):
-                    A[r, j - r + KL] -= l * A[k, j - k + KL]
-                b[r] -= l * b[k]
-                if last[k] > last[r]:
-                    last[r] = last[k]
+            b[k] = b[k + q]
+            b[k + q] = t
+        inv = 1.0 / a[kb]
+        c1, c2, c3, c4 = a[kb + 1], a[kb + 2], a[kb + 3], a[kb + 4]
+        c5, c6, c7 = a[kb + 5], a[kb + 6], a[kb + 7]
+        bk = b[k]
+        if inner:
+            l1 = a[kb + s] * inv
+            l2 = a[kb + 2 * s] * inv
+            l3 = a[kb + 3 * s] * inv
+            l4 = a[kb + 4 * s] * inv
+            _eliminate(a, kb + s, l1, c1, c2, c3, c4, c5, c6, c7)
+            _eliminate(a, kb + 2 * s, l2, c1, c2, c3, c4, c5, c6, c7)
+            _eliminate(a, kb + 3 * s, l3, c1, c2, c3, c4, c5, c6, c7)
+            _eliminate(a, kb + 4 * s, l4, c1, c2, c3, c4, c5, c6, c7)
+            b[k + 1] -= l1 * bk
+            b[k + 2] -= l2 * bk
+            b[k + 3] -= l3 * bk
+            b[k + 4] -= l4 * bk
+        else:
+            for r in range(1, n - k):
+                l = a[kb + r * s] * inv
+                _eliminate(a, kb + r * s, l, c1, c2, c3, c4, c5, c6, c7)
+                b[k + r] -= l * bk
     for i in range(n - 1, -1, -1):
         acc = b[i]
-        for j in range(i + 1, last[i] + 1):
-            acc -= A[i, j - i + KL] * b[j]
-        b[i] = acc / A[i, KL]
+        ib = i * W + KL
+        if i + KU + KL < n:
+            acc -= a[ib + 1] * b[i + 1]
+            acc -= a[ib + 2] * b[i + 2]
+            acc -= a[ib + 3] * b[i + 3]
+            acc -= a[ib + 4] * b[i + 4]
+            acc -= a[ib + 5] * b[i + 5]
+            acc -= a[ib + 6] * b[i + 6]
+            acc -= a[ib + 7] * b[i + 7]
+        else:
+            for j in range(1, n - i):
+                acc -= a[ib + j] * b[i + j]
+        b[i] = acc / a[ib]
     return True
 
 
@@ -101,14 +156,14 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     ch2 = 0.5 * c * h
     for i in range(n):
         lam[i] = z[3 * i]
-    energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    energy_derivs(lam, n, kinds, params, factors, knots, coefs, e1, e2)  # φ not needed
     ff = 0.0
     rmax = 0.0
     for i in range(n):
         x = lam[i]
         p = z[3 * i + 1]
         u = z[3 * i + 2]
-        _, s, dsi = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
+        _, s, dsi = stress_point(x, 0.0, e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
                                  lower[i], eta, dt, p_f, w, has_shift, has_res)
         ds[i] = dsi
         _, gq, dgq = rounded_clip_point(0.5 * ((u - u_w[i]) / slip + 1.0))
