@@ -37,6 +37,7 @@ import numpy as np
 
 from .errors import SceneError
 from .loading.ram import ram_from_scene
+from .common_tangent.cache import memo as maxwell_memo
 from .result import Result
 from .scenes import Scene
 from .scenes.physics import validate_physics
@@ -134,13 +135,14 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     if not isinstance(scene, Scene):
         raise SceneError("scene", f"must be a Scene or a dict of sections, got "
                          f"{type(scene).__name__}")
-    validate_physics(scene)
-    outdir = Path(directory) if directory is not None else (
-        Path(scene.output.directory) if scene.output.directory else None)
-    if resume and outdir is None:
-        raise SceneError("output.directory", "resume needs a run directory")
-    tic = _time.perf_counter()
-    model = build_model(scene)
+    with maxwell_memo():  # the checks, the pressure scale and the model share one construction
+        validate_physics(scene)
+        outdir = Path(directory) if directory is not None else (
+            Path(scene.output.directory) if scene.output.directory else None)
+        if resume and outdir is None:
+            raise SceneError("output.directory", "resume needs a run directory")
+        tic = _time.perf_counter()
+        model = build_model(scene)
     if scene.geometry.kind != "column":
         _note_fast2d()
     record = record_scene(scene) if outdir is not None else None

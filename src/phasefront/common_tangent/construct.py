@@ -22,6 +22,7 @@ import numpy as np
 
 from ..energy.base import Energy, FloatArray
 from ..errors import NoTransformation
+from . import cache
 from .hull import bridges, lower_hull
 from .polish import polish_tangent, spinodal
 from .result import MaxwellResult
@@ -207,6 +208,8 @@ def maxwell(energy: Energy, within: tuple[float, float] | None = None, *,
     on the closed forms of :class:`~phasefront.energy.TwoParabola` and
     :class:`~phasefront.energy.Quartic`); for a vectorised family all members are solved at
     once.
+    Inside :func:`phasefront.common_tangent.cache.memo` (what :func:`phasefront.run` uses) each
+    energy object's construction is computed once.
 
     Examples
     --------
@@ -215,6 +218,29 @@ def maxwell(energy: Energy, within: tuple[float, float] | None = None, *,
     >>> round(r.lam_L, 12), round(r.lam_H, 12), round(r.p_t, 12)
     (1.0, 0.8, 0.05)
     """
+    store = cache.active()
+    if store is None:
+        return _maxwell(energy, within, samples, convex)
+    try:
+        key = (id(energy), None if within is None else tuple(within), samples, convex)
+        hash(key)
+    except TypeError:
+        return _maxwell(energy, within, samples, convex)
+    hit = store.get(key)
+    if hit is None:
+        try:
+            hit = (energy, _maxwell(energy, within, samples, convex), False)
+        except (NoTransformation, ValueError, ArithmeticError) as exc:
+            hit = (energy, exc, True)
+        store[key] = hit
+    if hit[2]:
+        raise hit[1]
+    return hit[1]
+
+
+def _maxwell(energy: Energy, within: tuple[float, float] | None, samples: int | None,
+             convex: Literal["raise", "nan"]) -> MaxwellResult:
+    """:func:`maxwell` without the memo."""
     if not energy.batch_shape:
         return maxwell_all(energy, within, samples=samples, convex=convex)[0]
     # a batch: the transformation with the largest λ_L of each member
