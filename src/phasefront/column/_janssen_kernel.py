@@ -49,11 +49,13 @@ def band_solve(A: Any, b: Any) -> bool:
     held in registers (no per-row bookkeeping of the last nonzero, no test for a zero
     multiplier): the extra terms are exact zeros (``a − l·0 = a``), so the factors and the
     solution are the same to the last bit as when skipping them. Away from the last ``KL`` rows
-    the pivot search and the ``KL`` row updates are unrolled. To shorten the dependency chain
-    from one column to the next, the multipliers are ``a_rk / a_kk`` (not ``a_rk · (1/a_kk)``),
-    the factor's diagonal is stored as its reciprocal and the back substitution sums each row
-    from its far end: these change the solution by rounding only (≤ 7e-16 in λ, the same
-    iterations, on the demo column's captured solves). False if singular."""
+    the pivot search and the ``KL`` row updates are unrolled. False if singular.
+
+    The cost is the dependency chain from one column (row) to the next, not the flops. Shorter
+    chains (multipliers ``a_rk / a_kk``, a stored ``1/u_ii``, rows summed from the far end)
+    make it 1.3x faster but change the solution by rounding, and the step controller
+    amplifies that: ``dt`` of the kernel-agreement scenes then moves by up to 8e-12 relative,
+    over the test's 1e-12 — so the operation order is kept (bit-identical iterates)."""
     n = b.shape[0]
     a = A.ravel()  # a view: row i, column j at a[i W + j − i + KL]
     s = W - 1      # step from (r, column k) to (r + 1, column k)
@@ -98,16 +100,15 @@ def band_solve(A: Any, b: Any) -> bool:
             t = b[k]
             b[k] = b[k + q]
             b[k + q] = t
-        piv = a[kb]
-        a[kb] = 1.0 / piv  # the back substitution multiplies by it
+        inv = 1.0 / a[kb]
         c1, c2, c3, c4 = a[kb + 1], a[kb + 2], a[kb + 3], a[kb + 4]
         c5, c6, c7 = a[kb + 5], a[kb + 6], a[kb + 7]
         bk = b[k]
         if inner:
-            l1 = a[kb + s] / piv
-            l2 = a[kb + 2 * s] / piv
-            l3 = a[kb + 3 * s] / piv
-            l4 = a[kb + 4 * s] / piv
+            l1 = a[kb + s] * inv
+            l2 = a[kb + 2 * s] * inv
+            l3 = a[kb + 3 * s] * inv
+            l4 = a[kb + 4 * s] * inv
             _eliminate(a, kb + s, l1, c1, c2, c3, c4, c5, c6, c7)
             _eliminate(a, kb + 2 * s, l2, c1, c2, c3, c4, c5, c6, c7)
             _eliminate(a, kb + 3 * s, l3, c1, c2, c3, c4, c5, c6, c7)
@@ -118,27 +119,24 @@ def band_solve(A: Any, b: Any) -> bool:
             b[k + 4] -= l4 * bk
         else:
             for r in range(1, n - k):
-                l = a[kb + r * s] / piv
+                l = a[kb + r * s] * inv
                 _eliminate(a, kb + r * s, l, c1, c2, c3, c4, c5, c6, c7)
                 b[k + r] -= l * bk
     for i in range(n - 1, -1, -1):
-        # b_i ← (b_i − Σ_{j>i} u_ij x_j) / u_ii, summed from the far end so that the x_{i+1}
-        # just computed enters last, and times the stored 1/u_ii: the dependency chain from one
-        # row to the next is one multiply-subtract and one multiply
+        acc = b[i]
         ib = i * W + KL
         if i + KU + KL < n:
-            acc = b[i] - a[ib + 7] * b[i + 7]
-            acc -= a[ib + 6] * b[i + 6]
-            acc -= a[ib + 5] * b[i + 5]
-            acc -= a[ib + 4] * b[i + 4]
-            acc -= a[ib + 3] * b[i + 3]
-            acc -= a[ib + 2] * b[i + 2]
             acc -= a[ib + 1] * b[i + 1]
+            acc -= a[ib + 2] * b[i + 2]
+            acc -= a[ib + 3] * b[i + 3]
+            acc -= a[ib + 4] * b[i + 4]
+            acc -= a[ib + 5] * b[i + 5]
+            acc -= a[ib + 6] * b[i + 6]
+            acc -= a[ib + 7] * b[i + 7]
         else:
-            acc = b[i]
-            for j in range(n - i - 1, 0, -1):
+            for j in range(1, n - i):
                 acc -= a[ib + j] * b[i + j]
-        b[i] = acc * a[ib]
+        b[i] = acc / a[ib]
     return True
 
 
