@@ -14,7 +14,9 @@ Parts (``--parts``, default all):
     pressure against the ram displacement, median relative difference from a fine phasefront
     run (3200 elements, rtol 1e-6, Δt ≤ t_end/4000) over d ≥ 10 % of the stroke; the peer converges to the same
     curve (its finest runs' error is the reference's distance from it). Speed-up at equal or
-    better error as in ``bench_column``.
+    better error as in ``bench_column``, on wall and on CPU time (``time.process_time``; both
+    solvers are single-threaded in this process, so on a shared machine CPU time is the fair
+    one); phasefront's plan reaches below the peer's finest error and above its loosest.
 ``compile``
     First-call time of the compiled kernels (frictionless + Janssen + per-step kernels) in a
     fresh process with an empty numba cache, and with the cache filled (``cache=True``).
@@ -96,47 +98,63 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
           f"p_bottom/p_ram at the end {h['bottom_pressure'][-1] / h['ram_pressure'][-1]:.4f}")
     c = wall_friction_coefficient(sc_ref)
     prob = FrictionProblem(RingTangent(), 0.1, 10.0, 0.0, 1e-3, c, STROKE / 1e-3, -np.inf)
-    pf_plan = ([(50, 1e-3), (100, 1e-3), (200, 1e-4), (400, 1e-4), (800, 1e-5),
-                (400, 1e-6), (800, 1e-7), (1600, 1e-7)] if not quick else [(100, 1e-3)])
-    peer_plan = ([(50, 1e-4), (100, 1e-5), (200, 1e-6), (400, 1e-7), (800, 1e-8)]
-                 if not quick else [(100, 1e-5)])
+    # phasefront's error here is the time discretisation's (28 steps up to rtol 1e-4, whatever
+    # the mesh): loose rtol on coarse meshes for the peer's loose levels, rtol 1e-8 … 1e-9 for
+    # its tightest ones
+    pf_plan = ([(25, 1e-2), (50, 1e-3), (100, 1e-4), (200, 1e-5), (400, 1e-6), (400, 1e-7),
+                (800, 1e-7), (400, 1e-8), (800, 1e-8), (400, 1e-9), (800, 1e-9), (1600, 1e-9)]
+               if not quick else [(100, 1e-3)])
+    peer_plan = ([(25, 1e-3), (50, 1e-4), (100, 1e-5), (100, 1e-6), (200, 1e-6), (200, 1e-7),
+                  (400, 1e-7), (800, 1e-8)] if not quick else [(100, 1e-5)])
     rows: list[dict[str, Any]] = []
     for n, rt in pf_plan:
         sc = peer_scene(n, rt)
-        times = []
+        times, cpu = [], []
         for _ in range(repeat):
             with common.quiet():
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 res = pf.run(sc, progress=False)
                 times.append(time.perf_counter() - t0)
+                cpu.append(time.process_time() - c0)
         err = _series(res.history["ram_displacement"], res.history["ram_pressure"], ref)
         rows.append({"solver": "phasefront", "n": n, "rtol": rt, "runtime":
-                     float(np.median(times)), "err": err, "steps": res.stats["accepted"],
-                     "newton": res.stats["newton_iterations"]})
+                     float(np.median(times)), "cpu": float(np.median(cpu)), "err": err,
+                     "steps": res.stats["accepted"], "newton": res.stats["newton_iterations"],
+                     "profile": res.profile})
         print(f"   phasefront n={n:5d} rtol={rt:.0e}  runtime {rows[-1]['runtime']:7.3f} s"
-              f"  ram-pressure error (median) {err:.2e}  steps {res.stats['accepted']}",
-              flush=True)
+              f" (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error (median) {err:.2e}  steps "
+              f"{res.stats['accepted']}  Newton {res.stats['newton_iterations']}", flush=True)
     for cells, rt in peer_plan:
-        times = []
+        times, cpu = [], []
         out: dict[str, Any] = {}
         for _ in range(repeat):
+            c0 = time.process_time()
             out = solve_mol_friction(prob, cells, rt)
+            cpu.append(time.process_time() - c0)
             times.append(out["runtime"])
             if out["runtime"] > 8.0:
                 break
         err = _series(out["ram_displacement"], out["ram_pressure"], ref)
         rows.append({"solver": "mol_friction", "n": cells, "rtol": rt,
-                     "runtime": float(np.median(times)), "err": err, "nfev": out["nfev"]})
+                     "runtime": float(np.median(times)), "cpu": float(np.median(cpu)),
+                     "err": err, "nfev": out["nfev"]})
         print(f"   mol_friction cells={cells:5d} rtol={rt:.0e}  runtime "
-              f"{rows[-1]['runtime']:7.3f} s  ram-pressure error (median) {err:.2e}  "
-              f"rhs {out['nfev']}", flush=True)
+              f"{rows[-1]['runtime']:7.3f} s (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error "
+              f"(median) {err:.2e}  rhs {out['nfev']}", flush=True)
     best = best_peer_ratio(rows, "err")
-    print(f"   speed-up at equal or better error: {best['min_ratio']} … {best['max_ratio']}")
-    for lv in best["levels"]:
-        print(f"     error {lv['error']:.2e}: peer {lv['best_peer']} {lv['peer_runtime']:.3f} s"
-              f" vs phasefront {lv.get('pf')} {lv.get('pf_runtime')} s → {lv.get('ratio')}")
+    # the same on CPU time (both solvers are single-threaded, in this process): on a shared
+    # machine the wall times carry the other processes' load
+    best_cpu = best_peer_ratio([dict(r, runtime=r["cpu"]) for r in rows], "err")
+    for label, b in (("wall", best), ("CPU", best_cpu)):
+        print(f"   speed-up at equal or better error ({label} time): {b['min_ratio']} … "
+              f"{b['max_ratio']}")
+        for lv in b["levels"]:
+            pf_t = "-" if lv.get("pf_runtime") is None else f"{lv['pf_runtime']:.3f}"
+            ratio = "-" if lv.get("ratio") is None else f"{lv['ratio']:.2f}"
+            print(f"     error {lv['error']:.2e}: peer {lv['best_peer']} {lv['peer_runtime']:.3f} s"
+                  f" vs phasefront {lv.get('pf')} {pf_t} s → {ratio}")
     return {"reference": {"elements": 3200, "runtime": t_ref}, "runs": rows,
-            "best_peer": best}
+            "best_peer": best, "best_peer_cpu": best_cpu}
 
 
 _CHILD = """
