@@ -53,7 +53,8 @@ def band_solve(A: Any, b: Any) -> bool:
 
     The cost is the dependency chain from one column (row) to the next, not the flops. Shorter
     chains (multipliers ``a_rk / a_kk``, a stored ``1/u_ii``, rows summed from the far end)
-    make it 1.3x faster but change the solution by rounding, and the step controller
+    make the Newton iteration 1.2x faster but change the solution by rounding, and the step
+    controller
     amplifies that: ``dt`` of the kernel-agreement scenes then moves by up to 8e-12 relative,
     over the test's 1e-12 — so the operation order is kept (bit-identical iterates)."""
     n = b.shape[0]
