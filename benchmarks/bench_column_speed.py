@@ -99,16 +99,19 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
     c = wall_friction_coefficient(sc_ref)
     prob = FrictionProblem(RingTangent(), 0.1, 10.0, 0.0, 1e-3, c, STROKE / 1e-3, -np.inf)
     # phasefront's error here is the time discretisation's (28 steps up to rtol 1e-4, whatever
-    # the mesh): loose rtol on coarse meshes for the peer's loose levels, rtol 1e-8 … 1e-9 for
-    # its tightest ones
-    pf_plan = ([(25, 1e-2), (50, 1e-3), (100, 1e-4), (200, 1e-5), (400, 1e-6), (400, 1e-7),
-                (800, 1e-7), (400, 1e-8), (800, 1e-8), (400, 1e-9), (800, 1e-9), (1600, 1e-9)]
-               if not quick else [(100, 1e-3)])
+    # the mesh): loose rtol on coarse meshes for the peer's loose levels; for its tightest ones
+    # a step bound (n, rtol, t_end/k): at rtol ≤ 1e-8 the step controller collapses (400
+    # elements: 3000 steps, half of them rejected, t = 0.4 s of 25 s — also with newton_tol
+    # 1e-12), so the tight end is reached through dt_max
+    pf_plan = ([(25, 1e-2, None), (50, 1e-3, None), (100, 1e-4, None), (200, 1e-5, None),
+                (100, 1e-6, None), (400, 1e-6, None), (200, 1e-7, None), (800, 1e-7, None),
+                (400, 1e-6, 250), (400, 1e-6, 1000), (800, 1e-6, 1000)]
+               if not quick else [(100, 1e-3, None)])
     peer_plan = ([(25, 1e-3), (50, 1e-4), (100, 1e-5), (100, 1e-6), (200, 1e-6), (200, 1e-7),
                   (400, 1e-7), (800, 1e-8)] if not quick else [(100, 1e-5)])
     rows: list[dict[str, Any]] = []
-    for n, rt in pf_plan:
-        sc = peer_scene(n, rt)
+    for n, rt, k in pf_plan:
+        sc = peer_scene(n, rt, **({"dt_max": STROKE / 1e-3 / k} if k else {}))
         times, cpu = [], []
         for _ in range(repeat):
             with common.quiet():
@@ -117,11 +120,11 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
                 times.append(time.perf_counter() - t0)
                 cpu.append(time.process_time() - c0)
         err = _series(res.history["ram_displacement"], res.history["ram_pressure"], ref)
-        rows.append({"solver": "phasefront", "n": n, "rtol": rt, "runtime":
+        rows.append({"solver": "phasefront", "n": n, "rtol": rt, "dt_max_k": k, "runtime":
                      float(np.median(times)), "cpu": float(np.median(cpu)), "err": err,
                      "steps": res.stats["accepted"], "newton": res.stats["newton_iterations"],
                      "profile": res.profile})
-        print(f"   phasefront n={n:5d} rtol={rt:.0e}  runtime {rows[-1]['runtime']:7.3f} s"
+        print(f"   phasefront n={n:5d} rtol={rt:.0e}{f' Δt ≤ t_end/{k}' if k else ''}  runtime {rows[-1]['runtime']:7.3f} s"
               f" (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error (median) {err:.2e}  steps "
               f"{res.stats['accepted']}  Newton {res.stats['newton_iterations']}", flush=True)
     for cells, rt in peer_plan:
