@@ -43,7 +43,7 @@ def test_compiled_energy_equals_numpy(name: str) -> None:
     """φ, φ', φ'' of every built-in energy in the kernel equal the numpy methods to 1e-12
     (relative to the largest magnitude over the samples, which extend past a tabulated
     energy's knots into its extrapolation)."""
-    from phasefront.column._energy_kernel import energy_arrays
+    from phasefront.column._energy_kernel import energy_arrays, energy_derivs
 
     e = ENERGIES[name]
     lo, hi = e.domain
@@ -55,6 +55,10 @@ def test_compiled_energy_equals_numpy(name: str) -> None:
     for got, ref in zip(out, (e.phi(lam), e.dphi(lam), e.d2phi(lam))):
         scale = max(float(np.max(np.abs(ref))), 1e-300)
         assert np.max(np.abs(got - ref)) <= 1e-12 * scale
+    # the Newton kernels' φ', φ'' without φ: the same numbers to the bit
+    d1, d2 = np.empty_like(lam), np.empty_like(lam)
+    energy_derivs(lam, lam.size, *table, d1, d2)
+    assert np.array_equal(d1, out[1], equal_nan=True) and np.array_equal(d2, out[2], equal_nan=True)
 
 
 def test_custom_energy_is_not_compiled() -> None:
@@ -242,3 +246,39 @@ def test_spinodal_limit_eigenvalue_equals_lapack() -> None:
         r = np.abs(np.r_[0.0, e]) + np.abs(np.r_[e, 0.0])
         got = _smallest_eigenvalue(d, e, float(np.min(d - r)), ref + abs(ref) * 0.3 + 1.0)
         assert abs(got - ref) <= 1e-14 * max(abs(ref), 1.0)
+
+
+@needs_numba
+@pytest.mark.parametrize("n", [1, 3, 5, 8, 12, 40])
+def test_janssen_band_solve_equals_lapack(n: int) -> None:
+    """The compiled band LU (fixed-width row updates, unrolled away from the last rows) against
+    LAPACK's ``gbsv`` (scipy ``solve_banded``) on random band matrices with 4 sub- and 3
+    super-diagonals whose diagonal is zero in every third row (pivoting needed); agreement to
+    rounding, 1e-12 relative to max|x|."""
+    from scipy.linalg import solve_banded
+
+    from phasefront.column import _janssen_kernel as jk
+
+    rng = np.random.default_rng(n)
+    KL, KU, W = jk.KL, jk.KU, jk.W
+    dense = np.zeros((n, n))
+    for i in range(n):
+        for j in range(max(0, i - KL), min(n, i + KU + 1)):
+            dense[i, j] = rng.normal()
+        if i % 3 == 0:
+            dense[i, i] = 0.0
+    dense += 1e-3 * np.eye(n) * (np.linalg.matrix_rank(dense) < n)
+    b = rng.normal(size=n)
+    ab = np.zeros((KL + KU + 1, n))
+    A = np.zeros((n, W))
+    for i in range(n):
+        for j in range(max(0, i - KL), min(n, i + KU + 1)):
+            ab[KU + i - j, j] = dense[i, j]
+            A[i, j - i + KL] = dense[i, j]
+    expect = solve_banded((KL, KU), ab, b)
+    x = b.copy()
+    assert jk.band_solve(A, x)
+    np.testing.assert_allclose(x, expect, rtol=0.0, atol=1e-12 * np.max(np.abs(expect)))
+    # a singular matrix is reported, not solved
+    A0 = np.zeros((n, W))
+    assert not jk.band_solve(A0, b.copy())
