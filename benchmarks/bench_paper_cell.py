@@ -59,7 +59,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{cost['rss_mb']:.0f} MiB, {cost['steps']} steps ({cost['rejected']} rejected, "
               f"{cost['failures']} failures), {cost['newton_iterations']} Newton iterations, "
               f"{cost['stop_reason']}", flush=True)
-        payload.update(scene=d, elements=n, lateral=m, settings=a.set, cost=cost, ndof=dofs)
+        payload.update(scene=d, elements=n, lateral=m, settings=a.set, cost=cost, ndof=dofs,
+                       tongues=pr.tongue_table(rec))
     print("tongue statistics (front depth across the width):")
     print("\n".join(pr.tongue_lines(rec, max(1, rec["snap_t"].size // 10))))
     if not a.reference.exists():

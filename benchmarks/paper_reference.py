@@ -283,6 +283,13 @@ def tongue_lines(rec: Record, every: int = 10) -> list[str]:
     return out
 
 
+def tongue_table(rec: Record) -> dict[str, list[float]]:
+    """Time (s) and the front depth's width average, lateral std and range (m) per snapshot."""
+    D = rec["depth"]
+    return {"time": rec["snap_t"].tolist(), "mean": D.mean(axis=1).tolist(),
+            "std": D.std(axis=1).tolist(), "range": np.ptp(D, axis=1).tolist()}
+
+
 def write_meta(path: Path, payload: dict[str, Any]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(payload, indent=1, default=str) + "\n")

@@ -2,7 +2,8 @@
 
 Order: the Maxwell construction (``bench_maxwell.py``, if present), the column work–precision,
 scaling and friction benchmarks (``bench_column.py``), the 2D cell (``bench_plane.py``, if
-present), the parameter sweep (``bench_sweep.py``, if present), and the stability stress test
+present), the shipped paper cell against its stored uniform-mesh reference
+(``bench_paper_cell.py``; ``--quick``: at 40 × 40), the parameter sweep (``bench_sweep.py``, if present), and the stability stress test
 (``bench_stress.py``, the column; ``bench_stress_plane.py``, the 2D models). Each runs in its own
 subprocess with the thread variables pinned to 1 (set here before anything imports numpy); their
 output is streamed and each script saves JSON (+ PNG) under ``benchmarks/results/``. ``--quick``
@@ -148,6 +149,23 @@ def summary_table(quick: bool) -> str:
         lines.append(f"| compiled kernels, first call | {_f(cc.get('empty cache'), '.1f')} s "
                      f"(empty numba cache), {_f(cc.get('cache filled'), '.1f')} s (cached) "
                      f"| reported |")
+    pc = _load("bench_paper_cell")
+    if pc and "cost" in pc:
+        c, acc = pc["cost"], pc.get("accuracy") or {}
+        ok = acc.get("pass", {})
+        verdict = ("all pass" if ok and all(ok.values()) else
+                   "fails: " + ", ".join(k for k, v in ok.items() if not v) if ok else "no reference")
+        lines.append(
+            f"| paper cell {pc['elements']} × {pc['lateral']} ({pc.get('ndof')} dofs), whole stroke "
+            f"| {_f(c['wall_s'], '.0f')} s (CPU {_f(c['cpu_s'], '.0f')} s), {_f(c['rss_mb'], '.0f')} "
+            f"MiB, {c['steps']} steps, {c['newton_iterations']} Newton it.; vs 150 × 150 reference: "
+            f"ram p {_f(100 * float(acc.get('ram_median', math.nan)), '.2f')} % / "
+            f"{_f(100 * float(acc.get('ram_max', math.nan)), '.2f')} %, bottom p "
+            f"{_f(100 * float(acc.get('bottom_median', math.nan)), '.2f')} % / "
+            f"{_f(100 * float(acc.get('bottom_max', math.nan)), '.2f')} %, front "
+            f"{_f(1e3 * float(acc.get('front_max', math.nan)), '.2f')} mm, roughness "
+            f"{_f(100 * float(acc.get('roughness_median', math.nan)), '.0f')} % ({verdict}) "
+            f"| ≤ 60 s; 1 % / 3 %, 2 mm, 20 % |")
     st = _load("bench_stress_quick" if quick else "bench_stress")
     if st:
         rows = st["rows"]
@@ -187,6 +205,9 @@ def main(argv: list[str] | None = None) -> int:
     status["bench_column_speed.py"] = _run("bench_column_speed.py", q)
     status["bench_plane.py"] = _run("bench_plane.py", ["--sizes", "50"] if args.quick
                                     else ["--sizes", "50", "100", "200", "--run", "50", "--paper", "100"])
+    # the shipped paper cell (its mesh) against the stored uniform-mesh reference; quick: 40 × 40
+    status["bench_paper_cell.py"] = _run("bench_paper_cell.py",
+                                         ["--elements", "40"] if args.quick else [])
     status["bench_sweep.py"] = _run("bench_sweep.py", ["--points", "4"] if args.quick else [])
     if not args.quick:
         status["bench_sweep.py --paper"] = _run("bench_sweep.py", ["--paper", "100"])
