@@ -8,7 +8,9 @@ whole stroke and prints wall and CPU time, peak memory, steps, Newton iterations
 statistics (the front depth's width average, lateral standard deviation and range over time)
 and the accuracy figures of item 3 against the stored reference with pass/fail
 (:mod:`paper_reference`). ``--record`` saves this run's record (to compare later or elsewhere);
-``--compare run.npz`` compares a saved record without running. Saves
+``--compare run.npz`` compares a saved record without running; ``--reference history.csv``
+compares against a run directory's history (a reference still running: the pressures and the
+front over the span it has reached, no roughness). Saves
 ``benchmarks/results/bench_paper_cell.json``. Exit status 0 whether or not the targets pass.
 """
 
@@ -67,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"no reference at {a.reference}: run benchmarks/make_paper_reference.py")
         common.save_json(a.name, payload)
         return 0
-    ref = pr.load_record(a.reference)
+    ref = (pr.record_from_history_csv(a.reference) if a.reference.suffix == ".csv"
+           else pr.load_record(a.reference))  # a history.csv: a partial reference, no roughness
     acc = pr.compare(rec, ref, inside=a.inside)
     print(f"{label} against {a.reference.name}:")
     print("\n".join(acc.lines()), flush=True)

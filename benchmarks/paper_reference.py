@@ -110,6 +110,20 @@ def load_record(path: Path = REFERENCE) -> Record:
     return rec
 
 
+def record_from_history_csv(path: Path, height: float = 0.2) -> Record:
+    """A history-only record from a run directory's ``history.csv`` (e.g. a reference still
+    running): no snapshots, so :func:`compare` gives no roughness figures."""
+    import csv
+
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    cols, data = rows[0], np.array([[float(v) for v in r] for r in rows[1:] if len(r) == len(rows[0])])
+    rec: Record = {f"h_{c}": data[:, i] for i, c in enumerate(cols)}
+    rec.update(snap_t=np.zeros(0), x=np.zeros(0), depth=np.zeros((0, 0)),
+               through=np.zeros((0, 0), bool), height=np.asarray(height), dofs=np.asarray(0))
+    return rec
+
+
 def git_commit() -> str:
     try:
         return subprocess.check_output(["git", "rev-parse", "HEAD"], cwd=ROOT, text=True).strip()
@@ -260,10 +274,12 @@ def compare(rec: Record, ref: Record, inside: float = 0.01) -> Accuracy:
         d[sel], d_ref, ref["h_front_position"])))) if sel.any() else nan)
     # roughness at the run's snapshot times inside the reference's span, both fronts inside
     t, t_ref = rec["snap_t"], ref["snap_t"]
-    ok_ref = inside_mask(ref, inside)
-    s_ref_all = lateral_std(ref)
-    use = inside_mask(rec, inside) & (t >= t_ref[0]) & (t <= t_ref[-1])
-    use &= _bracket_ok(t, t_ref, ok_ref)
+    ok_ref = inside_mask(ref, inside) if t_ref.size else np.zeros(0, bool)
+    s_ref_all = lateral_std(ref) if t_ref.size else np.zeros(0)
+    use = np.zeros(t.size, bool)
+    if t_ref.size:
+        use = inside_mask(rec, inside) & (t >= t_ref[0]) & (t <= t_ref[-1])
+        use &= _bracket_ok(t, t_ref, ok_ref)
     if use.any():
         s_ref = np.interp(t[use], t_ref, s_ref_all)
         e = np.abs(lateral_std(rec)[use] - s_ref) / np.maximum(s_ref, 1e-300)

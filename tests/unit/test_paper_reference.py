@@ -146,3 +146,22 @@ def test_record_of_a_result(tmp_path: Path) -> None:
     back = pr.load_record(tmp_path / "r.npz")
     assert np.allclose(back["depth"], rec["depth"], atol=1e-7)
     assert np.array_equal(back["h_ram_pressure"], rec["h_ram_pressure"])
+
+
+def test_partial_history_reference(tmp_path: Path) -> None:
+    """A reference's history.csv (no snapshots, part of the stroke): the pressures and the front
+    over the span it covers, no roughness."""
+    ref = synthetic()
+    cols = ["time", "ram_displacement", "ram_pressure", "bottom_pressure", "front_position"]
+    n = 200  # half the stroke
+    data = np.column_stack([ref[f"h_{c}"][:n] for c in cols])
+    path = tmp_path / "history.csv"
+    np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="")
+    part = pr.record_from_history_csv(path)
+    assert part["snap_t"].size == 0 and part["h_ram_pressure"].size == n
+    a = pr.compare(synthetic(p_scale=1.02), part)
+    assert a.ram_median == pytest.approx(0.02, rel=1e-9)
+    assert a.points == np.count_nonzero((ref["h_ram_displacement"] >= D_NUC)
+                                        & (ref["h_ram_displacement"] <= data[-1, 1]))
+    assert a.roughness_times == 0 and np.isnan(a.roughness_median)
+    assert not a.passes()["roughness_median"]
