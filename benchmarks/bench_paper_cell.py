@@ -36,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--compare", type=Path, default=None, help="a saved record: no run")
     ap.add_argument("--inside", type=float, default=0.01,
                     help="roughness: front at least this far (m) from the ram and the bottom")
+    ap.add_argument("--after", type=float, default=0.0,
+                    help="diagnostic: also compare from this much ram travel (m) after nucleation")
     ap.add_argument("--name", default="bench_paper_cell", help="results JSON name")
     a = ap.parse_args(argv)
     print(common.machine_line(), flush=True)
@@ -75,6 +77,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{label} against {a.reference.name}:")
     print("\n".join(acc.lines()), flush=True)
     payload["accuracy"] = acc.as_dict()
+    if a.after > 0:
+        late = pr.compare(rec, ref, inside=a.inside, after=a.after)
+        print(f"the same from {a.after * 1e3:.1f} mm of ram travel after nucleation (diagnostic):")
+        print("\n".join(late.lines()[1:-1]), flush=True)
+        payload["accuracy_after"] = {"after": a.after, **late.as_dict()}
     common.save_json(a.name, payload)
     return 0
 

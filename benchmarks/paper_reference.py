@@ -253,10 +253,13 @@ def _bracket_ok(t: np.ndarray, t_ref: np.ndarray, ok_ref: np.ndarray) -> np.ndar
     return np.where(same, ok_ref[j], ok_ref[j] & ok_ref[prev] & (j > 0))
 
 
-def compare(rec: Record, ref: Record, inside: float = 0.01) -> Accuracy:
-    """The item-3 figures of ``rec`` against ``ref`` (module docstring); ``inside`` m."""
+def compare(rec: Record, ref: Record, inside: float = 0.01, after: float = 0.0) -> Accuracy:
+    """The item-3 figures of ``rec`` against ``ref`` (module docstring); ``inside`` m.
+
+    ``after`` (m): start the pressure and front comparison this much ram travel after the later
+    nucleation instead (a diagnostic separating the nucleation transient; the target is 0)."""
     dn_ref = nucleation_displacement(ref)
-    dn = max(nucleation_displacement(rec), dn_ref)
+    dn = max(nucleation_displacement(rec), dn_ref) + after
     d = rec["h_ram_displacement"]
     d_ref = ref["h_ram_displacement"]
     sel = (d >= dn) & (d <= d_ref[-1])

@@ -165,3 +165,13 @@ def test_partial_history_reference(tmp_path: Path) -> None:
                                         & (ref["h_ram_displacement"] <= data[-1, 1]))
     assert a.roughness_times == 0 and np.isnan(a.roughness_median)
     assert not a.passes()["roughness_median"]
+
+
+def test_after_skips_the_nucleation_transient() -> None:
+    ref = synthetic()
+    run = synthetic()
+    d = run["h_ram_displacement"]
+    late = (d >= D_NUC) & (d < D_NUC + 1e-3)
+    run["h_ram_pressure"] = np.where(late, 1.1, 1.0) * run["h_ram_pressure"]
+    assert pr.compare(run, ref).ram_max == pytest.approx(0.1, rel=1e-9)
+    assert pr.compare(run, ref, after=1e-3).ram_max == 0.0
