@@ -36,10 +36,11 @@ def main() -> None:
         d["output"]["directory"] = a.directory
     print(common.machine_line(), flush=True)
     machine = common.machine()
+    commit = pr.git_commit()  # at the start: the code that ran
     r, cost = pr.run_scene(d, progress=a.progress)
     rec = pr.record_of(r)
     pr.save_record(a.out, rec)
-    meta = {"scene": d, "commit": pr.git_commit(), "machine": machine,
+    meta = {"scene": d, "commit": commit, "machine": machine,
             "machine_end": {"load_average": os.getloadavg()}, **cost,
             "snapshots": int(rec["snap_t"].size), "lateral_lines": int(rec["x"].size),
             "summary": r.summary(), "warnings": r.warnings}
