@@ -69,6 +69,13 @@ class Assembler:
         self.xi_shift, self.c_plate, self.mu_wall = xi_shift, c_plate, mu_wall
         self.domain, self.mode, self.profile = domain, mode, profile
         self.cells = dofs.mesh.cells
+        self.set_geometry(geo, xi_shift)
+
+    def set_geometry(self, geo: ElementGeometry, xi_shift: FloatArray) -> None:
+        """The per-element data of the quadrature geometry (at construction, and after the rows
+        of a front-following mesh moved, :mod:`.adapt`)."""
+        self.geo, self.xi_shift = geo, xi_shift
+        mat = self.mat
         kap, H = mat.capillarity, mat.penalty
         #: ``K_θθ`` per element (constant): ``∫ κ ∇N·∇N + H_θ N N``.
         self.Ktt = (kap * np.einsum("eq,eqai,eqbi->eab", geo.w, geo.dN, geo.dN)

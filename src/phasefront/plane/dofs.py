@@ -77,11 +77,9 @@ class DofMap:
         #: CSR data index of each diagonal entry.
         self.diag = np.empty(self.ndof, np.int64)
         self.diag[r_u[diag]] = diag
-        #: Lumped nodal weights ``∫ N_i dV`` (m², m³/rad axisymmetric).
-        self.node_weight = np.bincount(c.ravel(), weights=np.einsum("eq,qa->ea", geo.w,
-                                                                    geo.N).ravel(), minlength=n)
         self._ram_face(geo.axisymmetric)
         self._walls(ram, bottom, geo.axisymmetric)
+        self.set_geometry(geo)
         self._fixed_cache: dict[str, tuple[IntArray, NDArray[np.bool_], NDArray[np.bool_]]] = {}
 
     def _ram_face(self, axisymmetric: bool) -> None:
@@ -117,6 +115,24 @@ class DofMap:
         self.base_fixed = np.unique(np.concatenate(fixed)).astype(np.int64)
         self.wall_nodes = m.walls
         self.wall_nx = wn[:, 0]
+        # CSR segments of wall x rows and y rows (identical column sets)
+        ip = self.indptr.astype(np.int64)
+        xr_rows, yr_rows = self.wall_nodes, self.wall_nodes + n
+        lens = ip[xr_rows + 1] - ip[xr_rows]
+        self.wall_seg_x = np.concatenate([np.arange(ip[r], ip[r + 1]) for r in xr_rows]) if len(
+            xr_rows) else np.zeros(0, np.int64)
+        self.wall_seg_y = np.concatenate([np.arange(ip[r], ip[r + 1]) for r in yr_rows]) if len(
+            yr_rows) else np.zeros(0, np.int64)
+        self.wall_seg_owner = np.repeat(np.arange(len(xr_rows)), lens)
+
+    def set_geometry(self, geo: ElementGeometry) -> None:
+        """The weights that depend on the node positions (nodal ``∫ N dV``, wall areas): at
+        construction and after the rows of a front-following mesh moved (:mod:`.adapt`)."""
+        m, c = self.mesh, self.mesh.cells
+        #: Lumped nodal weights ``∫ N_i dV`` (m², m³/rad axisymmetric).
+        self.node_weight = np.bincount(c.ravel(), weights=np.einsum("eq,qa->ea", geo.w,
+                                                                    geo.N).ravel(),
+                                       minlength=self.n)
         #: Wall area per wall node ``∫ N_i dS`` (m per unit thickness; ×r axisymmetric): the
         #: wall-normal stress of node i is its normal force over this.
         self.wall_weights = np.zeros(len(m.walls))
@@ -129,17 +145,8 @@ class DofMap:
             L = np.diff(ys)
             self.wall_weights[order[:-1]] += L / 2
             self.wall_weights[order[1:]] += L / 2
-        if axisymmetric:
+        if geo.axisymmetric:
             self.wall_weights *= m.points[m.walls, 0]
-        # CSR segments of wall x rows and y rows (identical column sets)
-        ip = self.indptr.astype(np.int64)
-        xr_rows, yr_rows = self.wall_nodes, self.wall_nodes + n
-        lens = ip[xr_rows + 1] - ip[xr_rows]
-        self.wall_seg_x = np.concatenate([np.arange(ip[r], ip[r + 1]) for r in xr_rows]) if len(
-            xr_rows) else np.zeros(0, np.int64)
-        self.wall_seg_y = np.concatenate([np.arange(ip[r], ip[r + 1]) for r in yr_rows]) if len(
-            yr_rows) else np.zeros(0, np.int64)
-        self.wall_seg_owner = np.repeat(np.arange(len(xr_rows)), lens)
 
     def constraints(self, kind: str) -> tuple[IntArray, NDArray[np.bool_], NDArray[np.bool_]]:
         """Fixed dofs, the free-dof mask and the CSR-entry mask of fixed rows/columns under

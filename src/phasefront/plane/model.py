@@ -154,6 +154,41 @@ class PlaneModel:
         self.report = Reporter(self)
         self.warnings: list[str] = []
         self._check_physics(stored)
+        #: Front-following rows (``geometry.front_band``, :mod:`.adapt`); ``None``: fixed rows.
+        self.front_mesh: Any = None
+        if getattr(g, "front_band", None) is not None:
+            from .adapt import FrontMesh
+
+            self.front_mesh = FrontMesh(self, float(g.front_band), g.front_margin,
+                                        float(g.front_grading))
+            init = scene.initial
+            seed = H - float(init.seed) if init.state == "maxwell" else None
+            self.front_mesh.set_rows(self.front_mesh.initial_rows(seed))
+
+    def rebuild_geometry(self) -> None:
+        """Recompute the quadrature data, heterogeneity samples, weights and element data after
+        the mesh's nodes moved (same topology: the CSR pattern and the solver's symbolic
+        analysis stay); drops the loaded factorisation."""
+        self.geo = element_geometry(self.mesh, self.axisymmetric)
+        self.xi_shift = self._heterogeneity(self.scene, float(self.scene.geometry.height))
+        self.dofs.set_geometry(self.geo)
+        self.assembler.set_geometry(self.geo, self.xi_shift)
+        self.newton.factored, self.newton.factor_record, self.newton.stale = None, None, False
+
+    def stretch(self, u: FloatArray) -> FloatArray:
+        """``J = det F`` at the quadrature points of nodal displacements ``u``."""
+        from .forms import jacobian
+
+        return jacobian(self.geo.deformation_gradient(self.dofs.element_u(u)))[0]
+
+    def regrid(self, ds: Any) -> bool:
+        """Driver hook after an accepted step: move the front-following rows
+        (:meth:`.adapt.FrontMesh.regrid`); a no-op with fixed rows."""
+        return False if self.front_mesh is None else bool(self.front_mesh.regrid(ds))
+
+    def _sync_mesh(self, state: State) -> None:
+        if self.front_mesh is not None:
+            self.front_mesh.sync(state)
 
     def _heterogeneity(self, scene: Any, H: float) -> FloatArray:
         """``a ξ(X)`` at the quadrature points (Pa): a random field of the heterogeneity
@@ -208,6 +243,9 @@ class PlaneModel:
         # extent across it, their height — not their longest side (an anisotropic mesh with
         # wide, flat elements resolves it too).
         h = self.mesh.h_vertical
+        band = getattr(self.scene.geometry, "front_band", None)
+        if band is not None:  # front-following rows: what crosses the front is the band
+            h = float(band)
         if h > 0.25 * self.delta:
             n_need = int(np.ceil(4 * self.mesh.height / self.delta))
             self._warn(f"geometry.elements: the interface (width δ = {self.delta:.3g} m) is "
@@ -278,6 +316,9 @@ class PlaneModel:
         if init.state == "maxwell":
             r, _, aux = self.assembler(u, theta, J, u, 1.0, False, 1.0, None, state.get("J_s"))
             state["ram_pressure"], state["bottom_pressure"] = self.dofs.pressures(r, None)
+        if self.front_mesh is not None:
+            state["mesh_y"] = self.front_mesh.rows
+            state["remap_energy"] = 0.0
         state["stored_energy0"] = self.report.stored_energy(state)
         return state
 
@@ -326,6 +367,7 @@ class PlaneModel:
         kind = control.kind
         if kind not in ("displacement", "pressure"):
             raise ValueError(f"control.kind must be displacement or pressure, got {kind!r}")
+        self._sync_mesh(state)
         self.newton.sync_factors(state)
         J_star, dt_eff = self.history_point(state, dt)
         J_s = state.get("J_s")
@@ -377,10 +419,12 @@ class PlaneModel:
 
     def diagnostics(self, state: State) -> dict[str, float]:
         """History row: :meth:`.outputs.Reporter.diagnostics`."""
+        self._sync_mesh(state)
         return self.report.diagnostics(state)
 
     def frame(self, state: State) -> Frame:
         """Nodal fields: :meth:`.outputs.Reporter.frame`."""
+        self._sync_mesh(state)
         return self.report.frame(state)
 
     def front_depths(self, state: State) -> FloatArray:
@@ -417,6 +461,8 @@ class PlaneModel:
             extra["J_s"] = J + wres * g
         if "J_prev" in old:
             extra["J_prev2"] = old["J_prev"]
+        if "mesh_y" in old:  # front-following rows (:mod:`.adapt`)
+            extra["mesh_y"], extra["remap_energy"] = old["mesh_y"], old["remap_energy"]
         if "u_w" in old:  # anchors follow once the slip exceeds 30 s (|g| > 0.9994)
             w_slip = u - old["u_w"]
             norm = np.sqrt((w_slip * w_slip).sum(axis=1))

@@ -100,8 +100,9 @@ class Reporter:
         wall = float(state["wall_friction_work"] + state["plate_friction_work"])
         resist = float(state.get("resistance_dissipation", 0.0))
         visc = float(state["viscous_dissipation"])
+        remap = float(state.get("remap_energy", 0.0))  # front-following rows (:mod:`.adapt`)
         residual = (float(state["ram_work"]) - (stored - float(state.get("stored_energy0", stored)))
-                    - visc - wall - resist)
+                    - visc - wall - resist + remap)
         d = float(state["d"])
         current = float((geo.w * J).sum())
         return {
@@ -126,6 +127,7 @@ class Reporter:
             "plate_friction_work": float(state["plate_friction_work"]),
             "mean_stretch": current / vol,
             "newton_iterations": float(state.get("iterations", 0)),
+            **({"remap_energy": remap} if "remap_energy" in state else {}),
         }
 
     def frame(self, state: State) -> Frame:

@@ -36,6 +36,13 @@ def _pressure(path: str, value: Any) -> Any:
     return non_negative(path, value)
 
 
+def _grading(path: str, value: Any) -> float:
+    v = positive(path, value)
+    if not 1.0 < v <= 3.0:
+        raise SceneError(path, f"must be in (1, 3], got {value!r}")
+    return v
+
+
 @dataclass(frozen=True)
 class Geometry:
     """``[geometry]``: the container and its discretisation."""
@@ -56,6 +63,15 @@ class Geometry:
     lateral_elements: int | None = key(None, "elements across the width/radius (2D); default "
                                        "from the aspect ratio",
                                        check=optional(integer_at_least(1, 100_000)))
+    front_band: float | None = key(None, "2D cell/die: element height of a band of fine rows "
+                                   "that follows the front (r-adaptive rows, same topology; "
+                                   "plane/adapt.py); none: uniform rows", "m",
+                                   optional(positive))
+    front_margin: float | None = key(None, "fine rows ahead of the front beyond its interface "
+                                     "width (default 1.5 δ); the rows are re-gridded when half of "
+                                     "it is used", "m", optional(positive))
+    front_grading: float = key(1.2, "largest height ratio of neighbouring rows outside the fine "
+                               "band (> 1)", check=_grading)
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,10 @@ treated as a failed Newton step (``reason = "nan"`` or the exception's name) and
 exception is a bug: the trackers are still finished (history, frames and checkpoint written,
 ``stop_reason = "error: ..."``) before it propagates.
 
+A model may offer ``regrid(ds)``, called after each accepted step (before the trackers): it
+may replace ``ds.state`` and ``ds.older`` by their transfer to a moved mesh
+(:mod:`phasefront.plane.adapt`) and returns whether it did.
+
 Everything that decides the next step lives in :class:`DriverState` (including whether the last
 attempt was rejected), so a run resumed from a checkpoint of it takes exactly the same steps.
 """
@@ -245,6 +249,12 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
             # residual in the 2D stability matrix).
             ds.dt_next = min(ds.dt_next, controls.dt_initial)
         row = new_row
+        regrid = getattr(model, "regrid", None)
+        if regrid is not None:  # e.g. front-following rows: moves ds.state and ds.older
+            tic = _time.perf_counter()
+            if regrid(ds):
+                prof["regrids"] = prof.get("regrids", 0.0) + 1.0
+            prof["regrid"] = prof.get("regrid", 0.0) + _time.perf_counter() - tic
         tic = _time.perf_counter()
         for tr in trackers:
             tr.on_step(ds, row)
