@@ -10,12 +10,13 @@ import pytest
 
 from phasefront.errors import SceneError
 from phasefront.plane import PlaneModel
-from phasefront.plane.adapt import graded_rows, interp_matrix, overlap_matrix
+from phasefront.plane.adapt import FrontMesh, graded_rows, interp_matrix, overlap_matrix
 from phasefront.plane.march import march
 from phasefront.scenes import Scene
 from phasefront.stepping.model import Control
 
-pytestmark = [pytest.mark.filterwarnings("ignore:geometry.front_band:UserWarning")]
+pytestmark = [pytest.mark.filterwarnings("ignore:geometry.front_band:UserWarning"),
+              pytest.mark.filterwarnings("ignore:geometry.elements:UserWarning")]
 
 
 def _table(**geometry: object) -> dict:
@@ -91,8 +92,12 @@ def test_front_keys_validated() -> None:
         Scene.from_dict(_table(front_grading=1.0))
     with pytest.raises(SceneError, match="geometry.front_band"):
         Scene.from_dict(_table(front_band=-1.0))
+    with pytest.raises(SceneError, match="geometry.front_band.*cell"):
+        Scene.from_dict(_table(kind="column"))
+    tri = dict(_table(), geometry={**_table()["geometry"], "front_band": None})
+    model = PlaneModel(Scene.from_dict(tri), mesh=_triangles())
     with pytest.raises(ValueError, match="structured"):
-        PlaneModel(Scene.from_dict(_table(kind="mesh", mesh="x.msh")), mesh=_triangles())
+        FrontMesh(model, 6e-4, None, 1.2)
 
 
 def _triangles():  # a structured mesh split into triangles (no node grid)

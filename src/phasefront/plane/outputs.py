@@ -2,8 +2,9 @@
 
 Energies and works are per unit reference cross-section (J/m², comparable with the 1D
 column); the energy budget is ``energy_residual = ram_work − (stored − stored₀) −
-dissipation`` (viscous + wall/plate friction + resistance). Fields are projected to the nodes
-by a lumped L² projection.
+dissipation + remap_energy`` (viscous + wall/plate friction + resistance; ``remap_energy`` the
+stored-energy change of the transfers of front-following rows, :mod:`.adapt`). Fields are
+projected to the nodes by a lumped L² projection.
 """
 
 from __future__ import annotations

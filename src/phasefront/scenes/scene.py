@@ -54,6 +54,9 @@ class Scene:
             raise SceneError(missing, "required with geometry.kind = 'cell'")
         if g.kind == "die" and g.diameter is None:
             raise SceneError("geometry.diameter", "required with geometry.kind = 'die'")
+        if g.front_band is not None and g.kind not in ("cell", "die"):
+            raise SceneError("geometry.front_band", "front-following rows need a structured 2D "
+                             f"mesh: geometry.kind = 'cell' or 'die', got {g.kind!r}")
         if g.diameter is not None and (g.width is not None or g.thickness is not None):
             raise SceneError("geometry.diameter", "give either a diameter (round) or width and "
                              "thickness (rectangular), not both")
