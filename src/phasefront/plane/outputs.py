@@ -2,8 +2,9 @@
 
 Energies and works are per unit reference cross-section (J/m², comparable with the 1D
 column); the energy budget is ``energy_residual = ram_work − (stored − stored₀) −
-dissipation`` (viscous + wall/plate friction + resistance). Fields are projected to the nodes
-by a lumped L² projection.
+dissipation + remap_energy`` (viscous + wall/plate friction + resistance; ``remap_energy`` the
+stored-energy change of the transfers of front-following rows, :mod:`.adapt`). Fields are
+projected to the nodes by a lumped L² projection.
 """
 
 from __future__ import annotations
@@ -100,8 +101,9 @@ class Reporter:
         wall = float(state["wall_friction_work"] + state["plate_friction_work"])
         resist = float(state.get("resistance_dissipation", 0.0))
         visc = float(state["viscous_dissipation"])
+        remap = float(state.get("remap_energy", 0.0))  # front-following rows (:mod:`.adapt`)
         residual = (float(state["ram_work"]) - (stored - float(state.get("stored_energy0", stored)))
-                    - visc - wall - resist)
+                    - visc - wall - resist + remap)
         d = float(state["d"])
         current = float((geo.w * J).sum())
         return {
@@ -126,6 +128,7 @@ class Reporter:
             "plate_friction_work": float(state["plate_friction_work"]),
             "mean_stretch": current / vol,
             "newton_iterations": float(state.get("iterations", 0)),
+            **({"remap_energy": remap} if "remap_energy" in state else {}),
         }
 
     def frame(self, state: State) -> Frame:
