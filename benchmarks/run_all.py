@@ -2,7 +2,7 @@
 
 Order: the Maxwell construction (``bench_maxwell.py``, if present), the column work–precision,
 scaling and friction benchmarks (``bench_column.py``), the 2D cell (``bench_plane.py``, if
-present), the shipped paper cell against its stored uniform-mesh reference
+present), the paper cell at 100 × 100 against its stored 150 × 150 uniform-mesh reference
 (``bench_paper_cell.py``; ``--quick``: at 40 × 40), the parameter sweep (``bench_sweep.py``, if present), and the stability stress test
 (``bench_stress.py``, the column; ``bench_stress_plane.py``, the 2D models). Each runs in its own
 subprocess with the thread variables pinned to 1 (set here before anything imports numpy); their
@@ -204,10 +204,13 @@ def main(argv: list[str] | None = None) -> int:
     status["bench_column.py"] = _run("bench_column.py", q)
     status["bench_column_speed.py"] = _run("bench_column_speed.py", q)
     status["bench_plane.py"] = _run("bench_plane.py", ["--sizes", "50"] if args.quick
-                                    else ["--sizes", "50", "100", "200", "--run", "50", "--paper", "100"])
-    # the shipped paper cell (its mesh) against the stored uniform-mesh reference; quick: 40 × 40
+                                    else ["--sizes", "50", "100", "200", "--run", "50"])
+    # the paper cell through its stroke at 100 × 100 (its time, memory and tongue statistics)
+    # against the stored 150 × 150 uniform-mesh reference; quick: 40 × 40. The shipped
+    # scenes/paper_cell.toml *is* the reference's mesh (comparing it would compare the
+    # reference with itself, ~1 h of CPU).
     status["bench_paper_cell.py"] = _run("bench_paper_cell.py",
-                                         ["--elements", "40"] if args.quick else [])
+                                         ["--elements", "40" if args.quick else "100"])
     status["bench_sweep.py"] = _run("bench_sweep.py", ["--points", "4"] if args.quick else [])
     if not args.quick:
         status["bench_sweep.py --paper"] = _run("bench_sweep.py", ["--paper", "100"])
