@@ -4,8 +4,13 @@ Each iteration solves ``K Δx = −r`` with the loaded factors (PARDISO or Super
 :mod:`.linear_solver`). Factors are reused across iterations *and* steps while they contract
 the scaled residual norm by :attr:`NewtonSolver.contraction` with the full step; otherwise the
 tangent at the current iterate is assembled and factorised and the iteration repeated with a
-backtracking line search (``‖r(x + αΔx)‖ < (1 − 10⁻⁴α)‖r‖``, α halved up to 12 times). After
-one failed reuse the rest of the step is full Newton; the next step tries reuse again.
+line search: the full step when ``‖r(x + Δx)‖ < (1 − 10⁻⁴)‖r‖``; else, when it overshoots the
+line's stationary point (``r(x + Δx)·Δx > 0 > r(x)·Δx``), the root of ``r(x + αΔx)·Δx``
+(Illinois, 4 residuals: the line minimum of the step's potential — the frictional resistance's
+slider overshoots Newton's linearisation when points switch between stuck and sliding, and
+the max-norm backtracking then crawls at α = ¼); else backtracking (α halved up to 12 times
+until ``‖r(x + αΔx)‖ < (1 − 10⁻⁴α)‖r‖``). After one failed reuse the rest of the step is full
+Newton; the next step tries reuse again.
 
 The residual norm is the larger of ``max|r_u|/f_s`` and ``max|r_θ|/θ_s`` over the free dofs,
 with the force scale ``f_s = p_s w̄/h_y`` and ``θ_s = p_s w̄`` (``p_s`` the pressure scale,
@@ -174,6 +179,43 @@ class NewtonSolver:
         b = float(rt.max()) / self.theta_scale if rt.size else 0.0
         return max(a, b)
 
+    #: Regula-falsi (Illinois) evaluations of the line search on ``r(x + αΔx)·Δx``.
+    line_root_evaluations: int = 4
+
+    def _line_root(self, u: FloatArray, theta: FloatArray, du: FloatArray, dth: FloatArray,
+                   dx: FloatArray, r0: FloatArray, r1: FloatArray,
+                   assemble: Callable[[FloatArray, FloatArray, bool], AssemblyResult | None],
+                   free: NDArray[np.bool_], want: bool) -> tuple[float, Any, float] | None:
+        """The step ``α ∈ (0, 1)`` where the directional derivative of the step's potential
+        along the Newton direction vanishes, ``φ'(α) = r(x + αΔx)·Δx = 0`` (the line minimum of
+        the convex slider, viscous and shear terms), by the Illinois method from the bracket
+        ``φ'(0) < 0 < φ'(1)``; ``None`` without a bracket. Returns ``(α, trial, norm)``, the
+        trial assembled with the tangent when ``want``."""
+        f0, f1 = float(r0 @ dx), float(r1 @ dx)
+        if not (f0 < 0.0 < f1):
+            return None
+        a0, a1, side = 0.0, 1.0, 0
+        for _ in range(self.line_root_evaluations):
+            a = (a0 * f1 - a1 * f0) / (f1 - f0)
+            res = assemble(u + a * du, theta + a * dth, False)
+            if res is None:
+                return None
+            fa = float(res[0] @ dx)
+            if fa > 0.0:
+                a1, f1 = a, fa
+                if side == 1:
+                    f0 *= 0.5
+                side = 1
+            else:
+                a0, f0 = a, fa
+                if side == -1:
+                    f1 *= 0.5
+                side = -1
+        res = assemble(u + a * du, theta + a * dth, want)
+        if res is None:
+            return None
+        return a, res, self.norm(res[0], free)
+
     # -- the iteration -----------------------------------------------------------------------
     def solve(self, u: FloatArray, theta: FloatArray,
               assemble: Callable[[FloatArray, FloatArray, bool], AssemblyResult | None],
@@ -246,6 +288,7 @@ class NewtonSolver:
                 ratio = min(1.0, norm / prev_norm) if np.isfinite(prev_norm) else 1.0
                 want = not reuse and norm * ratio > tol
                 alpha, accepted = 1.0, False
+                searched = False
                 for _ls in range(12):
                     ut, tht = u + alpha * du, theta + alpha * dth
                     trial = assemble(ut, tht, want and alpha == 1.0)
@@ -254,6 +297,15 @@ class NewtonSolver:
                         if nt < (1 - 1e-4 * alpha) * norm or nt <= tol:
                             accepted = True
                             break
+                        if not searched:  # the full step overshot: the line's stationary point
+                            searched = True
+                            found = self._line_root(u, theta, du, dth, dx, r, trial[0], assemble,
+                                                    free, want)
+                            if found is not None:
+                                alpha, trial, nt = found
+                                ut, tht = u + alpha * du, theta + alpha * dth
+                                accepted = True
+                                break
                     else:
                         outside += 1
                     alpha *= 0.5
