@@ -8,10 +8,10 @@ from typing import Any
 import numba
 import numpy as np
 
-__all__ = ["bt_dot", "element", "kernel", "deform"]
+__all__ = ["bt_dot", "bt_col", "bt_row", "element", "kernel", "deform"]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def bt_dot(B: Any, e: int, q: int, a: int, vec: Any, comp: Any, ncomp: Any, nn: int) -> float:
     """``Σ_i B[e, q, i, a] vec[i]`` over the components dof ``a`` carries (B is block sparse:
     x dofs ``a < nn`` carry ``comp[0]`` = xx, xy[, θθ]; y dofs ``comp[1]`` = yx, yy)."""
@@ -20,6 +20,31 @@ def bt_dot(B: Any, e: int, q: int, a: int, vec: Any, comp: Any, ncomp: Any, nn: 
     for ii in range(ncomp[cset]):
         i = comp[cset, ii]
         acc += B[e, q, i, a] * vec[i]
+    return acc
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def bt_col(B: Any, e: int, q: int, a: int, M: Any, j: int, comp: Any, ncomp: Any,
+           nn: int) -> float:
+    """``Σ_i B[e, q, i, a] M[i, j]`` (:func:`bt_dot` on a column, without an array view: views
+    in the inner loops cost a reference count each, most of the tangent's time)."""
+    cset = 0 if a < nn else 1
+    acc = 0.0
+    for ii in range(ncomp[cset]):
+        i = comp[cset, ii]
+        acc += B[e, q, i, a] * M[i, j]
+    return acc
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def bt_row(B: Any, e: int, q: int, a: int, M: Any, r: int, comp: Any, ncomp: Any,
+           nn: int) -> float:
+    """``Σ_i B[e, q, i, a] M[r, i]`` (:func:`bt_dot` on a row, without an array view)."""
+    cset = 0 if a < nn else 1
+    acc = 0.0
+    for ii in range(ncomp[cset]):
+        i = comp[cset, ii]
+        acc += B[e, q, i, a] * M[r, i]
     return acc
 
 
@@ -96,11 +121,11 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 A[i, i] += c1
             for a in range(nu):
                 for j in range(nF):
-                    BA[a, j] = wq * bt_dot(B, e, q, a, A[:, j], comp, ncomp, nn)
+                    BA[a, j] = wq * bt_col(B, e, q, a, A, j, comp, ncomp, nn)
                 v[a] = wq * bt_dot(B, e, q, a, cof, comp, ncomp, nn)
             for a in range(nu):
                 for b in range(nu):
-                    Ke[a, b] += bt_dot(B, e, q, b, BA[a], comp, ncomp, nn)
+                    Ke[a, b] += bt_row(B, e, q, b, BA, a, comp, ncomp, nn)
             for a in range(nu):
                 for b in range(nn):
                     Ke[a, nu + b] -= H * v[a] * N[q, b]
