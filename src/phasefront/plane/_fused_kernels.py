@@ -123,8 +123,8 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 for j in range(nF):
                     BA[a, j] = wq * bt_col(B, e, q, a, A, j, comp, ncomp, nn)
                 v[a] = wq * bt_dot(B, e, q, a, cof, comp, ncomp, nn)
-            for a in range(nu):
-                for b in range(nu):
+            for a in range(nu):  # K_uu = Σ_q w Bᵀ A B is symmetric: its upper triangle
+                for b in range(a, nu):
                     Ke[a, b] += bt_row(B, e, q, b, BA, a, comp, ncomp, nn)
             for a in range(nu):
                 for b in range(nn):
@@ -156,6 +156,10 @@ def element(e: int, B: Any, N: Any, w: Any, F: Any, s: Any, k: Any, J: Any, shea
                 c_th = wb * H * (cof[2] * f2 + cof[3] * f3)
                 for b in range(nn):
                     dtb_th[b] += c_th * N[q, b]
+    if tangent:  # K_uu's lower triangle (before the unsymmetric plate friction terms)
+        for a in range(nu):
+            for b in range(a):
+                Ke[a, b] = Ke[b, a]
     if cp > 0.0:  # plate friction, part 2: b = −c_p ⟨τ̄_e⟩ g (friction.plate_friction)
         qt = np.sqrt(tau_bar * tau_bar + eps_n * eps_n)
         tau = 0.5 * (tau_bar + qt)  # compressive part ⟨τ̄_e⟩ (friction.pos)
