@@ -21,8 +21,8 @@ resistance, shear; 2-core VM, medians of 22 Newton cycles): tangent assembly 95 
 22 ms, residual 22 → 9 ms (``benchmarks/bench_plane.py``); since then :func:`element_system`
 on one thread, 100² (40²): tangent 128 → 33 ms (17 → 5 ms), residual 15 → 6 ms (2.2 → 0.9 ms)
 — the ``Bᵀ·`` products inlined without array views, one kernel call per chunk of elements
-(each call or view costs a reference count), ``K_uu``'s upper triangle. Used when numba is installed
-(``pip install phasefront[fast2d]``); compiled on first use (~6 s) and cached on disk
+(each call or view costs a reference count), ``K_uu``'s upper triangle. Used when numba is
+installed (``pip install phasefront[fast2d]``); compiled on first use (~6 s) and cached on disk
 (``cache=True``); the element loop runs on all cores (``numba.prange`` over chunks of
 elements; the CSR scatter is serial). The kernels live in :mod:`._fused_kernels`, imported on
 first use.
