@@ -314,25 +314,23 @@ def _ramp(x: float) -> float:
 
 
 @numba.njit(**_NJ)
-def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
-               window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
-               kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
-               knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any) -> int:
-    """One whole frictionless step of :meth:`.model.ColumnModel.step` (history point, Newton
-    tolerance, predictor, projection, Newton with its retry from ``λ_n``, the energy budget
-    and the internal variables), for the compiled path's per-step cost. ``fp = [h, κ, η, p_f,
-    w, p_scale, newton_tol, λ_lo, λ_hi, L]``. Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
-    viscous, resistance, iterations, max|r|, Δt*]``; returns the reason code (0 converged,
-    6: a non-finite new state)."""
+def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
+               disp: bool, cval: float, d_n: float, window: bool, lam_H: float, lam_L: float,
+               h: float, kappa: float, eta: float, p_scale: float, ntol: float, lo: float,
+               hi: float, L: float, two: float) -> tuple[Any, float, float, Any, bool, Any]:
+    """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
+    computes it: the history point ``(λ*, Δt*)`` (BDF2 with ω = Δt/Δt_n, backward Euler on the
+    first step), the Newton tolerance with its round-off floor, the predictor (uniform
+    compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
+    it leaves the domain) and whether it moved, and the resistance's lower bound ``−χ(λ_n)``.
+    ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
+    ``x ** 2`` does; a literal 2 compiles to ``x * x``, which differs from it by an ulp now and
+    then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
     n = lam_n.shape[0]
-    h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
-                                                        fp[5], fp[6], fp[7], fp[8], fp[9])
-    # history point (BDF2 with ω = Δt/Δt_n, backward Euler on the first step)
     lam_star = np.empty(n)
     if bdf2 and dt_n > 0.0 and has_prev:
         om = dt / dt_n
-        a = (1 + om) ** 2 / (1 + 2 * om)
+        a = (1 + om) ** two / (1 + 2 * om)
         b = om * om / (1 + 2 * om)
         dt_eff = dt * (1 + om) / (1 + 2 * om)
         for i in range(n):
@@ -341,9 +339,8 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         dt_eff = dt
         for i in range(n):
             lam_star[i] = lam_n[i]
-    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**2)
+    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
     tol = max(ntol, floor / p_scale)
-    # predictor
     guess = np.empty(n)
     moved = False
     for i in range(n):
@@ -368,6 +365,27 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         wd = 0.1 * (lam_L - lam_H)
         for i in range(n):
             lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
+    return lam_star, dt_eff, tol, guess, moved, lower
+
+
+@numba.njit(**_NJ)
+def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
+               disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
+               window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
+               kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
+               knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any) -> int:
+    """One whole frictionless step of :meth:`.model.ColumnModel.step` (history point, Newton
+    tolerance, predictor, projection, Newton with its retry from ``λ_n``, the energy budget
+    and the internal variables), for the compiled path's per-step cost. ``fp = [h, κ, η, p_f,
+    w, p_scale, newton_tol, λ_lo, λ_hi, L]``. Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
+    viscous, resistance, iterations, max|r|, Δt*]``; returns the reason code (0 converged,
+    6: a non-finite new state)."""
+    n = lam_n.shape[0]
+    h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
+                                                        fp[5], fp[6], fp[7], fp[8], fp[9])
+    lam_star, dt_eff, tol, guess, moved, lower = step_setup(
+        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, disp, cval, d_n, window, lam_H, lam_L, h,
+        kappa, eta, p_scale, ntol, lo, hi, L, 2.0)
     fpn = np.empty(11)
     fpn[0], fpn[1], fpn[2], fpn[3], fpn[4], fpn[5] = h, kappa, eta, dt_eff, p_f, w
     fpn[6], fpn[7], fpn[8], fpn[9], fpn[10] = p_scale, tol, lo, hi, cval

@@ -24,7 +24,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from ._frictionless_kernel import _ramp, fused_step
+from ._frictionless_kernel import fused_step, step_setup
 from ._janssen_kernel import janssen_newton
 from ._step_kernel import advance, diagnostics, milne, spinodal_limit
 
@@ -89,48 +89,9 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
-    # x ** two with a run-time exponent calls libm's pow, as Python's x ** 2 does; a literal
-    # 2 compiles to x * x, which differs from it by an ulp now and then (and that ulp, in the
-    # history point, moves a step of a rejection-rich run by 1e-12)
-    two = fj[3]
-    lam_star = np.empty(n)
-    if bdf2 and dt_n > 0.0 and has_prev:
-        om = dt / dt_n
-        a = (1 + om) ** two / (1 + 2 * om)
-        b = om * om / (1 + 2 * om)
-        dt_eff = dt * (1 + om) / (1 + 2 * om)
-        for i in range(n):
-            lam_star[i] = a * lam_n[i] - b * lam_prev[i]
-    else:
-        dt_eff = dt
-        for i in range(n):
-            lam_star[i] = lam_n[i]
-    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
-    tol = max(ntol, floor / p_scale)
-    guess = np.empty(n)
-    moved = False
-    for i in range(n):
-        guess[i] = lam_n[i]
-    if disp:
-        for i in range(n):
-            guess[i] = lam_n[i] - (cval - d_n) / L
-        moved = True
-    if dt_n > 0 and has_prev:
-        for i in range(n):
-            guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
-        moved = True
-    if moved:
-        for i in range(n):
-            if not (guess[i] > lo and guess[i] < hi):
-                moved = False
-                for j in range(n):
-                    guess[j] = lam_n[j]
-                break
-    lower = np.zeros(n)
-    if window:
-        wd = 0.1 * (lam_L - lam_H)
-        for i in range(n):
-            lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
+    lam_star, dt_eff, tol, guess, moved, lower = step_setup(
+        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, disp, cval, d_n, window, lam_H, lam_L, h,
+        kappa, eta, p_scale, ntol, lo, hi, L, fj[3])
     fpj = np.empty(14)
     fpj[0], fpj[1], fpj[2], fpj[3], fpj[4], fpj[5], fpj[6] = h, kappa, eta, dt_eff, p_f, w, p_scale
     fpj[7], fpj[8], fpj[9], fpj[10] = tol, lo, hi, cval
