@@ -187,22 +187,27 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
     return ds, reason
 
 
+def _stop_reason(ds: DriverState, t: float, end_time: float, controls: StepControls,
+                 should_stop: Callable[[], bool]) -> str:
+    """Why the loop stops before its next step at time ``t`` (``""``: it goes on)."""
+    if t >= end_time * (1.0 - 1e-12):
+        return "completed"
+    if ds.step >= controls.max_steps:
+        return f"max_steps: {controls.max_steps} steps before t = {end_time:g} s"
+    if should_stop():
+        return "interrupted"
+    return ""
+
+
 def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, stops: np.ndarray,
           outs: np.ndarray, controls: StepControls, trackers: Sequence[Tracker], ds: DriverState,
           should_stop: Callable[[], bool], prof: dict[str, float],
           row: dict[str, float]) -> tuple[str, dict[str, float]]:
     """The loop body of :func:`drive`; returns the stop reason and the last history row."""
-    reason = ""
     while True:
         t = float(ds.state["t"])
-        if t >= end_time * (1.0 - 1e-12):
-            reason = "completed"
-            break
-        if ds.step >= controls.max_steps:
-            reason = f"max_steps: {controls.max_steps} steps before t = {end_time:g} s"
-            break
-        if should_stop():
-            reason = "interrupted"
+        reason = _stop_reason(ds, t, end_time, controls, should_stop)
+        if reason:
             break
         while ds.output_index < outs.size and outs[ds.output_index] <= t * (1 + 1e-12):
             ds.output_index += 1  # already reached (e.g. a checkpoint taken at an output time)
@@ -310,17 +315,10 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
     """
     budgets = [b for b in (getattr(tr, "step_budget", None) for tr in trackers) if b is not None]
     chunk = 8
-    reason = ""
     while True:
         t = float(ds.state["t"])
-        if t >= end_time * (1.0 - 1e-12):
-            reason = "completed"
-            break
-        if ds.step >= controls.max_steps:
-            reason = f"max_steps: {controls.max_steps} steps before t = {end_time:g} s"
-            break
-        if should_stop():
-            reason = "interrupted"
+        reason = _stop_reason(ds, t, end_time, controls, should_stop)
+        if reason:
             break
         budget = max(1, min([chunk] + [int(b(ds)) for b in budgets]))
         step0, failures0 = ds.step, ds.failures
