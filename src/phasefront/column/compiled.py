@@ -151,44 +151,6 @@ def _kernels() -> Any:
     return _MODULES.get("_frictionless_kernel") or _module("_frictionless_kernel")
 
 
-def _janssen() -> Any:
-    return _MODULES.get("_janssen_kernel") or _module("_janssen_kernel")
-
-
-def frictionless_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Array,
-                        shift: Array | None, lam_s: Array | None, lower: Array | float,
-                        fp: Array, displacement: bool, max_iter: int) -> tuple[Array, int, int, float]:
-    """Call the compiled frictionless Newton solve; ``(z, reason code, iterations, max|r|)``."""
-    kern = _kernels()
-    n = m.size
-    sh = shift if shift is not None else _zeros(n)
-    ls = lam_s if lam_s is not None else _zeros(n)
-    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
-    out = np.empty_like(z0)
-    code, its, res = kern.frictionless_newton(z0, out, m, kd, lam_n, sh, ls, lw, fp,
-                                              displacement, shift is not None,
-                                              lam_s is not None and fp[4] > 0.0, max_iter,
-                                              *table)
-    return out, code, its, res
-
-
-def janssen_newton(table: EnergyTable, z0: Array, m: Array, kd: Array, lam_n: Array,
-                   shift: Array | None, lam_s: Array | None, lower: Array | float, u_w: Array,
-                   fp: Array, displacement: bool, max_iter: int) -> tuple[Array, int, int, float]:
-    """Call the compiled Newton solve with wall friction; ``(z, reason code, iterations,
-    max|r|)``."""
-    kern = _janssen()
-    n = m.size
-    sh = shift if shift is not None else _zeros(n)
-    ls = lam_s if lam_s is not None else _zeros(n)
-    lw = lower if isinstance(lower, np.ndarray) else _full(n, float(lower))
-    out = np.empty_like(z0)
-    code, its, res = kern.janssen_newton(z0, out, m, kd, lam_n, sh, ls, lw, u_w, fp,
-                                         displacement, shift is not None,
-                                         lam_s is not None and fp[4] > 0.0, max_iter, *table)
-    return out, code, its, res
-
-
 _CONST: dict[tuple[int, float], Array] = {}
 
 
