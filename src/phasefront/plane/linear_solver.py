@@ -22,6 +22,13 @@ mesh       dofs     SuperLU COLAMD       PARDISO analysis+numeric / num.  solve 
 200×200   121 203   8.0 s                0.59 / 0.27 s                    0.066 s
 =========  =======  ===================  ===============================  ==============
 
+On the demo cell's tangent (60 × 60, 11 163 dofs, 1.77 M entries in the factors, 224 Mflop per
+factorisation, ~12 Gflop/s on this VM): numeric factorisation 16 ms, solve 1.25 ms with the
+explicit parameters of :class:`Pardiso` against 3.8 ms with MKL's defaults (two refinement
+steps after every solve; same factorisation time). The symmetric part of that tangent factorises
+in 9 ms, but the friction terms' skew part is too large for it to serve as the Newton matrix
+(stationary refinement against the full tangent diverged).
+
 SuperLU with ``MMD_AT_PLUS_A`` (or a geometric nested dissection + ``NATURAL``) was worse
 than COLAMD on this (θ-coupled, indefinite) matrix; GMRES preconditioned by stale SuperLU
 factors never met its tolerance — reusing factors inside an inexact (modified) Newton
@@ -77,7 +84,17 @@ class SparseLU:
 
 
 class Pardiso:
-    """MKL PARDISO through ``pypardiso``, reusing the symbolic analysis of a fixed pattern.
+    """MKL PARDISO (the library ``pypardiso`` locates), reusing the symbolic analysis of a
+    fixed pattern.
+
+    Called directly through ``ctypes`` with every control parameter set explicitly
+    (``iparm[0] = 1``) rather than MKL's defaults: zero-based CSR indices (``iparm[34] = 1``,
+    so the pattern is passed as is, without a 1-based copy per call), nested dissection
+    (METIS), and iterative refinement *only when pivots were perturbed* (``iparm[7] = 0``;
+    MKL's defaults refine twice after every solve, which doubled its cost here; Newton's
+    residual check makes those extra digits moot). General matrices keep the default
+    nonsymmetric scaling and weighted matching (``iparm[10] = iparm[12] = 1``) and pivot
+    perturbation 10⁻¹³; symmetric ones perturbation 10⁻⁸, no scaling.
 
     Parameters
     ----------
@@ -87,11 +104,23 @@ class Pardiso:
     """
 
     def __init__(self, symmetric: bool = False) -> None:
+        import ctypes
+
         import pypardiso  # raises ImportError when missing
 
         self.symmetric = symmetric
         self._ps: Any = pypardiso.PyPardisoSolver(mtype=-2 if symmetric else 11)
-        self._ps.set_iparm(12, 0)  # CSR, no transpose
+        self._ct = ctypes
+        self.mtype = -2 if symmetric else 11
+        iparm = np.zeros(64, dtype=np.int32)
+        iparm[0] = 1     # parameters below, not MKL's defaults
+        iparm[1] = 2     # METIS nested dissection
+        iparm[7] = 0     # iterative refinement only after perturbed pivots (then 2 steps)
+        iparm[9] = 8 if symmetric else 13  # pivot perturbation 10^-iparm[9]
+        iparm[10] = 0 if symmetric else 1  # scaling
+        iparm[12] = 0 if symmetric else 1  # weighted matching
+        iparm[34] = 1    # zero-based indices
+        self.iparm = iparm
         self.name = "pardiso/" + ("symmetric" if symmetric else "general")
         self.factorisations = 0
         self._pattern: tuple[int, int, int] | None = None
@@ -100,6 +129,8 @@ class Pardiso:
         self._upper_ptr = np.zeros(0, np.int32)
         self._upper_idx = np.zeros(0, np.int32)
         self._A: sp.csr_matrix | None = None
+        self._ia = np.zeros(0, np.int32)
+        self._ja = np.zeros(0, np.int32)
 
     def _matrix(self, K: sp.csr_matrix) -> sp.csr_matrix:
         if not self.symmetric:
@@ -115,25 +146,51 @@ class Pardiso:
         return sp.csr_matrix((K.data[self._upper], self._upper_idx, self._upper_ptr),
                              shape=K.shape)
 
+    def _call(self, phase: int, A: sp.csr_matrix, b: FloatArray) -> FloatArray:
+        """One PARDISO call (``phase`` 11 analysis, 22 numeric factorisation, 33 solve)."""
+        ct = self._ct
+        ps = self._ps
+        i32 = ct.POINTER(ct.c_int32)
+        f64 = ct.POINTER(ct.c_double)
+        data = np.ascontiguousarray(A.data, dtype=np.float64)
+        x = np.zeros_like(b)
+        err = ct.c_int32(0)
+        ps._mkl_pardiso(ps.pt.ctypes.data_as(ct.POINTER(ps._pt_type[0])),
+                        ct.byref(ct.c_int32(1)), ct.byref(ct.c_int32(1)),
+                        ct.byref(ct.c_int32(self.mtype)), ct.byref(ct.c_int32(phase)),
+                        ct.byref(ct.c_int32(A.shape[0])), data.ctypes.data_as(f64),
+                        self._ia.ctypes.data_as(i32), self._ja.ctypes.data_as(i32),
+                        ps.perm.ctypes.data_as(i32), ct.byref(ct.c_int32(1)),
+                        self.iparm.ctypes.data_as(i32), ct.byref(ct.c_int32(0)),
+                        b.ctypes.data_as(f64), x.ctypes.data_as(f64), ct.byref(err))
+        if err.value != 0:
+            raise RuntimeError(f"PARDISO phase {phase} failed with error {err.value}")
+        return x
+
     def factorize(self, K: sp.csr_matrix) -> None:
         A = self._matrix(K)
         key = (A.shape[0], A.nnz, hash(A.indices[:: max(1, A.nnz // 1000)].tobytes()))
-        zero = np.zeros((A.shape[0], 1))
+        zero = np.zeros(A.shape[0])
         if self._pattern != key:
-            self._ps.set_phase(11)
-            self._ps._call_pardiso(A, zero)
+            self._ia = np.ascontiguousarray(A.indptr, dtype=np.int32)
+            self._ja = np.ascontiguousarray(A.indices, dtype=np.int32)
+            self._call(11, A, zero)
             self._pattern = key
-        self._ps.set_phase(22)
-        self._ps._call_pardiso(A, zero)
+        self._call(22, A, zero)
         self._A = A
         self.factorisations += 1
 
     def solve(self, b: FloatArray) -> FloatArray:
         if self._A is None:
             raise RuntimeError("solve before factorize")
-        self._ps.set_phase(33)
-        x = self._ps._call_pardiso(self._A, np.asfortranarray(b.reshape(-1, 1)))
-        return np.asarray(x).ravel()
+        return self._call(33, self._A, np.ascontiguousarray(b, dtype=np.float64))
+
+    def __del__(self) -> None:  # release PARDISO's internal memory (phase −1)
+        try:
+            if self._pattern is not None and self._A is not None:
+                self._call(-1, self._A, np.zeros(self._A.shape[0]))
+        except Exception:
+            pass
 
 
 #: Below this many unknowns ``"auto"`` uses SuperLU: PARDISO's per-call overhead (threads,
