@@ -47,12 +47,13 @@ def test_every_scene_validates_and_has_a_header(path: Path) -> None:
 
 
 def test_demo_scenes_are_the_shipped_files() -> None:
-    """``phasefront demo`` is scenes/paper_cell.toml at the demo resolution (one frame per second
-    of ram travel); ``--column`` is scenes/paper_cell_column.toml."""
-    from phasefront.cli.demo_cmd import CELL_RESOLUTION, demo_scene
+    """``phasefront demo`` is scenes/paper_cell.toml at the demo resolution with the demo's
+    numerics (the rms time-error norm) and one frame per second of ram travel; ``--column`` is
+    scenes/paper_cell_column.toml."""
+    from phasefront.cli.demo_cmd import CELL_RESOLUTION, DEMO_NUMERICS, demo_scene
 
     cell = pf.Scene.from_toml(SCENES / "paper_cell.toml").replace(
-        {**CELL_RESOLUTION, "output.every": 1.0})
+        {**CELL_RESOLUTION, **DEMO_NUMERICS, "output.every": 1.0})
     assert demo_scene() == cell
     assert demo_scene(column=True) == pf.Scene.from_toml(SCENES / "paper_cell_column.toml")
 

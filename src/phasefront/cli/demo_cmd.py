@@ -30,15 +30,19 @@ import numpy as np
 from .common import exit_status, execute, report
 
 __all__ = ["register", "run", "DEMO_CELL", "DEMO_COLUMN", "CELL_RESOLUTION", "demo_scene",
-           "QUICK", "QUICK_COLUMN"]
+           "DEMO_NUMERICS", "QUICK", "QUICK_COLUMN"]
 
 #: The demo's mesh of the 2D cell (elements along the height × across), chosen by measurement
 #: (README, "The demo"): at 60 × 60 the front's std and tongue width are within 35 % and 15 % of
 #: 100 × 100; at 50 × 50 the tongues are half again as wide.
 CELL_RESOLUTION: dict[str, Any] = {"geometry.elements": 60, "geometry.lateral_elements": 60}
 
-#: The 2D demo scene (TOML): ``scenes/paper_cell.toml`` with :data:`CELL_RESOLUTION` and one
-#: frame per second of ram travel.
+#: The demo's numerics beside the mesh (the rms time-error norm, measured at the demo mesh; see
+#: the comment in :data:`DEMO_CELL`).
+DEMO_NUMERICS: dict[str, Any] = {"numerics.error_norm": "rms"}
+
+#: The 2D demo scene (TOML): ``scenes/paper_cell.toml`` with :data:`CELL_RESOLUTION`,
+#: :data:`DEMO_NUMERICS` and one frame per second of ram travel.
 DEMO_CELL = '''\
 # The paper's quasi-2D cell (Gioia & Cuitiño, PRL 88, 204302, 2002, Fig. 2) in 2D, at the demo
 # resolution: scenes/paper_cell.toml with 60 × 60 elements (3.3 mm), the coarsest mesh whose
@@ -77,6 +81,15 @@ state = "relaxed"
 [heterogeneity]
 amplitude = 10.0
 seed = 1
+
+[numerics]
+# The demo's one departure from scenes/paper_cell.toml besides the mesh: the time error in the
+# area-weighted rms over the quadrature points, not the max (a point nucleating no longer sets
+# the step). Measured at this 60 x 60 mesh against the same run at rtol/10 (README, "The demo"):
+# ram pressure within 1.1 % (max) / 0.01 % (median), front depth within 0.16 mm, against 1.8 %,
+# 0.01 % and 0.13 mm with the max norm, in 32 % fewer step attempts. At 40 x 40 the rms norm
+# is looser (front 2.4 mm against 0.65 mm), so the shipped scene keeps the max norm.
+error_norm = "rms"
 
 [output]
 vtk = true
