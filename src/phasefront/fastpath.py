@@ -9,13 +9,23 @@ The 2D models use two optional packages (the ``fast2d`` extra, installed by ``ma
   100 × 100).
 
 Both are looked up with :func:`importlib.util.find_spec` (nothing is imported here).
+
+Both run threads from *different* OpenMP runtimes (numba's ``omp`` layer: GNU libgomp;
+MKL: Intel libiomp5), used in turn every Newton iteration (assembly, then factorisation).
+By default each runtime's idle threads spin after a parallel region (libiomp5 for 200 ms) and
+take the cores the other needs next: measured on the 2-core VM, an MKL factorisation of the demo
+tangent took 32 ms inside a run against 16 ms alone, and on a loaded machine the 40 × 40 cell
+took 87–117 s instead of 31–42 s. :func:`quiet_thread_waits` (called before either loads)
+makes idle threads sleep instead (``OMP_WAIT_POLICY=PASSIVE``, read by both runtimes), unless
+the variable is already set.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import os
 
-__all__ = ["FAST2D", "missing_fast2d", "fast2d_note"]
+__all__ = ["FAST2D", "missing_fast2d", "fast2d_note", "quiet_thread_waits"]
 
 #: ``(package, what it accelerates, the fallback used without it)``.
 FAST2D: tuple[tuple[str, str, str], ...] = (
@@ -38,3 +48,13 @@ def fast2d_note() -> str | None:
              if name in missing]
     return ("fast 2D path incomplete, falling back: " + "; ".join(parts)
             + " — pip install 'phasefront[fast2d]' (pypardiso: x86-64 Linux/Windows)")
+
+
+def quiet_thread_waits() -> None:
+    """Set ``OMP_WAIT_POLICY=PASSIVE`` for this process unless it is set (module docstring).
+
+    Must run before numba's threading layer or MKL start their threads (the runtimes read it
+    once, when they initialise): :mod:`phasefront.plane.fused` and
+    :class:`phasefront.plane.linear_solver.Pardiso` call it before loading them.
+    """
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")

@@ -106,6 +106,9 @@ class Pardiso:
     def __init__(self, symmetric: bool = False) -> None:
         import ctypes
 
+        from ..fastpath import quiet_thread_waits
+
+        quiet_thread_waits()  # before MKL's OpenMP threads start (phasefront.fastpath)
         import pypardiso  # raises ImportError when missing
 
         self.symmetric = symmetric
