@@ -1,8 +1,12 @@
 """Compiled pointwise terms of the column (numba): the built-in energies and the local law.
 
 Imported only by the compiled column path (:mod:`.compiled`): this module imports numba at the
-top so its functions are cached on disk (``cache=True``). Each function mirrors, operation for
-operation, the numpy reference it is named after, so both paths agree to rounding:
+top so its functions are cached on disk (``cache=True``). The pointwise functions are inlined
+into their callers' loops (``inline="always"``): a call per node through numba's calling
+convention cost more than the arithmetic and kept LLVM from hoisting the loop invariants; the
+operations and their order are unchanged (bit-identical results). Each function mirrors,
+operation for operation, the numpy reference it is named after, so both paths agree to
+rounding:
 
 - :func:`energy_arrays` — ``(φ, φ', φ'')`` over the nodes of an energy flattened into a term
   table by :func:`phasefront.column.compiled.energy_table` (``Σ_k a_k φ_k``; kinds below);
@@ -24,12 +28,13 @@ from typing import Any
 
 import numba
 
-__all__ = ["energy_arrays", "energy_derivs", "rounded_clip_point", "clip_between_point", "stress_point"]
+__all__ = ["energy_arrays", "energy_derivs", "rounded_clip_point", "clip_between_point",
+           "stress_point"]
 
 _B = 0.05  # as phasefront.column.local._B
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _spline_point(x: float, k0: int, nk: int, knots: Any, coefs: Any) -> tuple[float, float, float]:
     """scipy PPoly evaluation (extrapolating) of φ, φ', φ'' on the knots ``knots[k0:k0+nk]``;
     ``coefs[k0 + i, 4 d + j]`` is coefficient ``j`` of derivative ``d`` on interval ``i``."""
@@ -72,7 +77,7 @@ def _spline_point(x: float, k0: int, nk: int, knots: Any, coefs: Any) -> tuple[f
     return out0, out1, out2
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _term_point(kind: int, params: Any, k: int, x: float, knots: Any,
                 coefs: Any) -> tuple[float, float, float]:
     p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
@@ -205,7 +210,7 @@ def energy_derivs(lam: Any, n: int, kinds: Any, params: Any, factors: Any, knots
         _term_derivs(kinds[k], params, k, factors[k], lam, n, knots, coefs, d1, d2, k == 0)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def rounded_clip_point(x: float) -> tuple[float, float, float]:
     """``(Γ, g, g')`` of :func:`phasefront.column.local.rounded_clip` at one point."""
     b = _B
@@ -225,7 +230,7 @@ def rounded_clip_point(x: float) -> tuple[float, float, float]:
     return 0.0, 0.0, 0.0
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def clip_between_point(x: float, b: float) -> tuple[float, float, float]:
     """:func:`phasefront.column.local.clip_between` at one point."""
     span = 1.0 - b
@@ -233,7 +238,7 @@ def clip_between_point(x: float, b: float) -> tuple[float, float, float]:
     return span * span * G + b * x, b + span * g, dg
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def stress_point(x: float, phi: float, d1: float, d2: float, x_n: float, shift: float,
                  lam_s: float, lower: float, eta: float, dt: float, p_f: float, w: float,
                  has_shift: bool, has_res: bool) -> tuple[float, float, float]:

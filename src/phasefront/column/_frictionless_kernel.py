@@ -23,53 +23,8 @@ from .newton import MERIT_NOISE
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
-__all__ = ["frictionless_newton", "gtsv2", "fused_step"]
+__all__ = ["frictionless_newton", "fused_step", "step_setup"]
 
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def gtsv2(dl: Any, d: Any, du: Any, b1: Any, b2: Any) -> bool:
-    """Solve the tridiagonal system for two right-hand sides in place (LAPACK dgtsv: Gaussian
-    elimination with partial pivoting); ``dl``, ``d``, ``du`` are overwritten. False if
-    singular."""
-    n = d.shape[0]
-    for i in range(n - 1):
-        if abs(d[i]) >= abs(dl[i]):
-            if d[i] == 0.0:
-                return False
-            fact = dl[i] / d[i]
-            d[i + 1] = d[i + 1] - fact * du[i]
-            b1[i + 1] = b1[i + 1] - fact * b1[i]
-            b2[i + 1] = b2[i + 1] - fact * b2[i]
-            dl[i] = 0.0
-        else:
-            fact = d[i] / dl[i]
-            d[i] = dl[i]
-            temp = d[i + 1]
-            d[i + 1] = du[i] - fact * temp
-            if i < n - 2:
-                dl[i] = du[i + 1]
-                du[i + 1] = -fact * dl[i]
-            else:
-                dl[i] = 0.0
-            du[i] = temp
-            t1 = b1[i]
-            b1[i] = b1[i + 1]
-            b1[i + 1] = t1 - fact * b1[i + 1]
-            t2 = b2[i]
-            b2[i] = b2[i + 1]
-            b2[i + 1] = t2 - fact * b2[i + 1]
-    if d[n - 1] == 0.0:
-        return False
-    b1[n - 1] = b1[n - 1] / d[n - 1]
-    b2[n - 1] = b2[n - 1] / d[n - 1]
-    if n > 1:
-        b1[n - 2] = (b1[n - 2] - du[n - 2] * b1[n - 1]) / d[n - 2]
-        b2[n - 2] = (b2[n - 2] - du[n - 2] * b2[n - 1]) / d[n - 2]
-    for i in range(n - 3, -1, -1):
-        b1[i] = (b1[i] - du[i] * b1[i + 1] - dl[i] * b1[i + 2]) / d[i]
-        b2[i] = (b2[i] - du[i] * b2[i + 1] - dl[i] * b2[i + 2]) / d[i]
-    return True
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -88,12 +43,12 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
               fp: Any, disp: bool, has_shift: bool, has_res: bool, kinds: Any, params: Any,
               factors: Any, knots: Any, coefs: Any, r: Any, R: Any, diag: Any, e0: Any,
               e1: Any, e2: Any) -> tuple:
-    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal; returns ``(merit, G, |r|², max|r|,
+    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal (and the energy ``(φ, φ', φ'')``
+    into ``e0, e1, e2``); returns ``(merit, G, |r|², max|r|,
     finite, merit scale)``. The sums that cancel (Π, ``G``) are compensated (Neumaier)."""
     h, kappa, eta, dt, p_f, w, p_scale = fp[0], fp[1], fp[2], fp[3], fp[4], fp[5], fp[6]
     cval = fp[10]
     P = z[n] if disp else cval
-    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
     pi_sum = 0.0
     pi_c = 0.0
     pi_abs = 0.0
@@ -103,17 +58,22 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     mlam = 0.0
     ff = 0.0
     rmax = 0.0
+    d_left = 0.0  # (λ_i − λ_{i−1})/h, the previous node's forward difference
+    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
     for i in range(n):
         x = z[i]
-        pi, s, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
-                                 lower[i], eta, dt, p_f, w, has_shift, has_res)
+        pi, s, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i], lower[i], eta,
+                                 dt, p_f, w, has_shift, has_res)
         lap = 0.0
+        di = 0.0
         if i < n - 1:
-            di = (z[i + 1] - x) / h
+            step = z[i + 1] - x
+            di = step / h
             lap = -di
-            grad += (z[i + 1] - x) ** 2
+            grad += step ** 2
         if i > 0:
-            lap = lap + (x - z[i - 1]) / h
+            lap = lap + d_left
+        d_left = di
         Ri = m[i] * (s + P) + kappa * lap
         R[i] = Ri
         ri = Ri / (m[i] * p_scale)
@@ -149,16 +109,68 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _direction(n: int, m: Any, off: float, R: Any, diag: Any, G: float, disp: bool, dl: Any,
                dd: Any, du: Any, x1: Any, x2: Any, dz: Any) -> bool:
-    """Newton step ``dz`` of the bordered tridiagonal system; False if singular/non-finite."""
-    for i in range(n):
-        dd[i] = diag[i]
-        x1[i] = -R[i]
-        x2[i] = m[i]
+    """Newton step ``dz`` of the bordered tridiagonal system ``A x₁ = −R``, ``A x₂ = m``
+    (``A``: diagonal ``diag``, off-diagonals ``off``), ``δP = (mᵀx₁ − G)/(mᵀx₂)``; False if
+    singular or not finite. The solve is LAPACK dgtsv's Gaussian elimination with partial
+    pivoting for both right-hand sides, operation for operation, with the running row held
+    in registers (``dl``, ``dd``, ``du`` receive the factors, ``x1``, ``x2`` the solutions)."""
+    # forward elimination; row i (d_i, du_i, b1_i, b2_i) is carried, row i + 1 read fresh
+    d_i = diag[0]
+    du_i = off
+    b1_i = -R[0]
+    b2_i = m[0]
     for i in range(n - 1):
-        dl[i] = off
-        du[i] = off
-    if not gtsv2(dl, dd, du, x1, x2):
+        d_n = diag[i + 1]
+        b1_n = -R[i + 1]
+        b2_n = m[i + 1]
+        if abs(d_i) >= abs(off):
+            if d_i == 0.0:
+                return False
+            fact = off / d_i
+            d_n = d_n - fact * du_i
+            b1_n = b1_n - fact * b1_i
+            b2_n = b2_n - fact * b2_i
+            dl[i] = 0.0
+            du_n = off
+        else:
+            fact = d_i / off
+            d_i, temp = off, d_n
+            d_n = du_i - fact * temp
+            if i < n - 2:
+                dl[i] = off
+                du_n = -fact * off
+            else:
+                dl[i] = 0.0
+                du_n = off
+            du_i = temp
+            b1_i, b1_n = b1_n, b1_i - fact * b1_n
+            b2_i, b2_n = b2_n, b2_i - fact * b2_n
+        dd[i] = d_i
+        du[i] = du_i
+        x1[i] = b1_i
+        x2[i] = b2_i
+        d_i, du_i, b1_i, b2_i = d_n, du_n, b1_n, b2_n
+    if d_i == 0.0:
         return False
+    # back substitution, the two previous solution values carried
+    y1 = b1_i / d_i
+    y2 = b2_i / d_i
+    x1[n - 1] = y1
+    x2[n - 1] = y2
+    if n > 1:
+        z1 = y1
+        z2 = y2
+        y1 = (x1[n - 2] - du[n - 2] * z1) / dd[n - 2]
+        y2 = (x2[n - 2] - du[n - 2] * z2) / dd[n - 2]
+        x1[n - 2] = y1
+        x2[n - 2] = y2
+        for i in range(n - 3, -1, -1):
+            v1 = (x1[i] - du[i] * y1 - dl[i] * z1) / dd[i]
+            v2 = (x2[i] - du[i] * y2 - dl[i] * z2) / dd[i]
+            x1[i] = v1
+            x2[i] = v2
+            z1, y1 = y1, v1
+            z2, y2 = y2, v2
     if disp:
         a = 0.0
         ac = 0.0
@@ -307,7 +319,7 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
     return (0 if rmax <= tol else 5), max_iter, rmax
 
 
-@numba.njit(**_NJ)
+@numba.njit(**_NJ, inline="always")
 def _ramp(x: float) -> float:
     zc = min(max(x, 0.0), 1.0)
     return zc * zc * (3.0 - 2.0 * zc)

@@ -141,7 +141,7 @@ def band_solve(A: Any, b: Any) -> bool:
     return True
 
 
-@numba.njit(**_NJ)
+@numba.njit(**_NJ, inline="always")
 def _compressive(p: float, eps: float) -> tuple[float, float]:
     """:func:`phasefront.column.janssen.compressive` at one point."""
     t = min(max(p / eps, 0.0), 1.0)
