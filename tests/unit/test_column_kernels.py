@@ -282,3 +282,75 @@ def test_janssen_band_solve_equals_lapack(n: int) -> None:
     # a singular matrix is reported, not solved
     A0 = np.zeros((n, W))
     assert not jk.band_solve(A0, b.copy())
+
+
+def _dgtsv_reference(dl: list, d: list, du: list, b: list) -> list | None:
+    """LAPACK dgtsv (Gaussian elimination with partial pivoting, one right-hand side) in plain
+    Python floats, operation for operation; ``None`` if singular."""
+    n = len(d)
+    dl, d, du, b = list(dl), list(d), list(du), list(b)
+    for i in range(n - 1):
+        if abs(d[i]) >= abs(dl[i]):
+            if d[i] == 0.0:
+                return None
+            fact = dl[i] / d[i]
+            d[i + 1] = d[i + 1] - fact * du[i]
+            b[i + 1] = b[i + 1] - fact * b[i]
+            dl[i] = 0.0
+        else:
+            fact = d[i] / dl[i]
+            d[i] = dl[i]
+            temp = d[i + 1]
+            d[i + 1] = du[i] - fact * temp
+            if i < n - 2:
+                dl[i] = du[i + 1]
+                du[i + 1] = -fact * dl[i]
+            else:
+                dl[i] = 0.0
+            du[i] = temp
+            t = b[i]
+            b[i] = b[i + 1]
+            b[i + 1] = t - fact * b[i + 1]
+    if d[n - 1] == 0.0:
+        return None
+    b[n - 1] = b[n - 1] / d[n - 1]
+    if n > 1:
+        b[n - 2] = (b[n - 2] - du[n - 2] * b[n - 1]) / d[n - 2]
+    for i in range(n - 3, -1, -1):
+        b[i] = (b[i] - du[i] * b[i + 1] - dl[i] * b[i + 2]) / d[i]
+    return b
+
+
+@needs_numba
+@pytest.mark.parametrize("n", [2, 3, 7, 60])
+def test_frictionless_tridiagonal_solve_is_dgtsv(n: int) -> None:
+    """The frictionless Newton's tridiagonal solve — forward elimination fused into the residual
+    pass, back substitution in the direction — is dgtsv to the last bit on matrices that need
+    pivoting (diagonal entries smaller than the off-diagonal ``κ/h``, some zero or negative),
+    for both right-hand sides ``−R`` and ``m``; a zero pivot without pivoting is reported."""
+    from phasefront.column import _frictionless_kernel as fk
+
+    rng = np.random.default_rng(n)
+    table = (np.array([3]), np.zeros((1, 6)), np.ones(1), np.zeros(1), np.zeros((1, 12)))
+    for kappa in (1.0, 0.0):
+        h = 0.5
+        kd = rng.normal(size=n) * 2.0  # the Jacobian's diagonal (η = 0, φ = 0: diag = kd)
+        kd[:: 3] *= 1e-3
+        kd[n // 2] = 0.0
+        m = rng.uniform(0.5, 1.5, size=n)
+        z = np.r_[rng.uniform(0.8, 1.0, size=n), 0.3]
+        fp = np.array([h, kappa, 0.0, 1.0, 0.0, 1.0, 1.0, 1e-9, 0.0, 2.0, 0.0])
+        W = np.zeros((fk.NWORK, n + 1))
+        zeros = np.zeros(n)
+        out = fk._evaluate(z, n, m, kd, zeros, zeros, zeros, zeros, fp, True, False, False,
+                           *table, W, 0)
+        R = W[fk.ROW_RR, :n].copy()
+        off = [-kappa / h] * (n - 1)
+        x1 = _dgtsv_reference(off, list(kd), off, list(-R))
+        x2 = _dgtsv_reference(off, list(kd), off, list(m))
+        dz = np.empty(n + 1)
+        ok, _, _ = fk._direction(n, m, out[1], True, out[6], W, 0, dz)
+        if x1 is None:
+            assert kappa == 0.0 and not ok
+            continue
+        assert np.array_equal(W[fk.ROW_X1, :n], x1) and np.array_equal(W[fk.ROW_X2, :n], x2)

@@ -5,8 +5,13 @@ Same unknowns ``z = [λ_0 … λ_N, P]``, residual scaling, bordered tridiagonal
 (``A x₁ = −R``, ``A x₂ = m``, ``δP = (mᵀx₁ − G)/(mᵀx₂)``, LAPACK ``gtsv``'s partial-pivoting
 elimination), Armijo search on the incremental potential Π with the ``|r|²`` search and its
 watchdog as fallback, and the same convergence test and failure reasons. One pass over the
-nodes evaluates π, σ and σ' together (the energy's transcendental functions once per point).
-Imported only by :mod:`.compiled`.
+nodes evaluates π, σ and σ' together (the energy's transcendental functions once per point)
+and runs the forward elimination of the tridiagonal solve; the direction is then the back
+substitution. Every floating-point operation and its order are those of the previous,
+unfused kernel (bit-identical iterates; ``tests/unit/test_column_kernels.py`` checks the solve
+against dgtsv to the last bit). The work arrays are allocated once per march call
+(``NWORK`` rows), not per Newton solve. Imported only by :mod:`.compiled` and
+:mod:`._march_kernel`.
 """
 
 from __future__ import annotations
@@ -23,7 +28,15 @@ from .newton import MERIT_NOISE
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
-__all__ = ["frictionless_newton", "fused_step", "step_setup"]
+__all__ = ["frictionless_newton", "fused_step", "step_setup", "NWORK", "ROW_E0", "ROW_E2"]
+
+#: rows of one slot of the Newton work array: the point, ``r``, ``R``, the Jacobian diagonal,
+#: the forward elimination's ``dl, dd, du`` and right-hand sides ``x1, x2``
+ROW_PT, ROW_R, ROW_RR, ROW_DIAG, ROW_DL, ROW_DD, ROW_DU, ROW_X1, ROW_X2 = range(9)
+NROWS = 9
+#: the shared rows after the three slots: the two steps and the energy ``φ, φ', φ''``
+ROW_DZ, ROW_DZ2, ROW_E0, ROW_E1, ROW_E2 = range(3 * NROWS, 3 * NROWS + 5)
+NWORK = 3 * NROWS + 5
 
 
 
@@ -41,14 +54,26 @@ def _add(s: float, c: float, x: float) -> tuple[float, float]:
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any, lower: Any,
               fp: Any, disp: bool, has_shift: bool, has_res: bool, kinds: Any, params: Any,
-              factors: Any, knots: Any, coefs: Any, r: Any, R: Any, diag: Any, e0: Any,
-              e1: Any, e2: Any) -> tuple:
-    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal (and the energy ``(φ, φ', φ'')``
-    into ``e0, e1, e2``); returns ``(merit, G, |r|², max|r|,
-    finite, merit scale)``. The sums that cancel (Π, ``G``) are compensated (Neumaier)."""
+              factors: Any, knots: Any, coefs: Any, W: Any, s: int) -> tuple:
+    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal into slot ``s`` of the work array
+    ``W`` (and ``φ, φ', φ''`` into its energy rows); returns ``(merit, G, |r|², max|r|, finite,
+    merit scale, regular)``. The sums that cancel (Π, ``G``) are compensated (Neumaier).
+
+    The same pass runs the forward elimination of the Newton system ``A x₁ = −R``,
+    ``A x₂ = m`` (``A`` = ``diag`` with off-diagonals ``−κ/h``; LAPACK dgtsv's Gaussian
+    elimination with partial pivoting, operation for operation, the running row held in
+    registers) into the slot's ``dl, dd, du, x1, x2`` rows, for :func:`_direction` to finish:
+    its dependency chain then runs beside the node's arithmetic instead of after it.
+    ``regular`` is False when elimination met a zero pivot (dgtsv's singular exit)."""
     h, kappa, eta, dt, p_f, w, p_scale = fp[0], fp[1], fp[2], fp[3], fp[4], fp[5], fp[6]
     cval = fp[10]
+    off = -kappa / h
+    o = NROWS * s
+    r, R, diag = W[o + ROW_R], W[o + ROW_RR], W[o + ROW_DIAG]
+    dl, dd, du, x1, x2 = W[o + ROW_DL], W[o + ROW_DD], W[o + ROW_DU], W[o + ROW_X1], W[o + ROW_X2]
+    e0, e1, e2 = W[ROW_E0], W[ROW_E1], W[ROW_E2]
     P = z[n] if disp else cval
+    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
     pi_sum = 0.0
     pi_c = 0.0
     pi_abs = 0.0
@@ -59,11 +84,15 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     ff = 0.0
     rmax = 0.0
     d_left = 0.0  # (λ_i − λ_{i−1})/h, the previous node's forward difference
-    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    regular = True
+    d_i = 0.0  # the elimination's running row i − 1: d, du, the two right-hand sides
+    du_i = 0.0
+    b1_i = 0.0
+    b2_i = 0.0
     for i in range(n):
         x = z[i]
-        pi, s, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i], lower[i], eta,
-                                 dt, p_f, w, has_shift, has_res)
+        pi, sg, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
+                                  lower[i], eta, dt, p_f, w, has_shift, has_res)
         lap = 0.0
         di = 0.0
         if i < n - 1:
@@ -74,11 +103,12 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
         if i > 0:
             lap = lap + d_left
         d_left = di
-        Ri = m[i] * (s + P) + kappa * lap
+        Ri = m[i] * (sg + P) + kappa * lap
         R[i] = Ri
         ri = Ri / (m[i] * p_scale)
         r[i] = ri
-        diag[i] = m[i] * ds + kd[i]
+        dg = m[i] * ds + kd[i]
+        diag[i] = dg
         pi_sum, pi_c = _add(pi_sum, pi_c, m[i] * pi)
         pi_abs += m[i] * abs(pi)
         G, G_c = _add(G, G_c, m[i] * (1.0 - x))
@@ -87,6 +117,49 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
         a = abs(ri)
         if not a <= rmax:  # also catches NaN
             rmax = a
+        # elimination step j = i − 1 (rows j and i)
+        if i == 0:
+            d_i = dg
+            du_i = off
+            b1_i = -Ri
+            b2_i = m[0]
+            continue
+        j = i - 1
+        d_n = dg
+        b1_n = -Ri
+        b2_n = m[i]
+        if abs(d_i) >= abs(off):
+            if d_i == 0.0:
+                regular = False
+            fact = off / d_i
+            d_n = d_n - fact * du_i
+            b1_n = b1_n - fact * b1_i
+            b2_n = b2_n - fact * b2_i
+            dl[j] = 0.0
+            du_n = off
+        else:
+            fact = d_i / off
+            d_i, temp = off, d_n
+            d_n = du_i - fact * temp
+            if j < n - 2:
+                dl[j] = off
+                du_n = -fact * off
+            else:
+                dl[j] = 0.0
+                du_n = off
+            du_i = temp
+            b1_i, b1_n = b1_n, b1_i - fact * b1_n
+            b2_i, b2_n = b2_n, b2_i - fact * b2_n
+        dd[j] = d_i
+        du[j] = du_i
+        x1[j] = b1_i
+        x2[j] = b2_i
+        d_i, du_i, b1_i, b2_i = d_n, du_n, b1_n, b2_n
+    dd[n - 1] = d_i
+    x1[n - 1] = b1_i
+    x2[n - 1] = b2_i
+    if d_i == 0.0:
+        regular = False
     gradE = kappa * (0.5 * grad / h)
     merit = (pi_sum + pi_c) + gradE
     scale = pi_abs + gradE
@@ -103,58 +176,23 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     if not a <= rmax:
         rmax = a
     finite = math.isfinite(ff) and math.isfinite(merit)
-    return merit, G, ff, rmax, finite, scale
+    return merit, G, ff, rmax, finite, scale, regular
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _direction(n: int, m: Any, off: float, R: Any, diag: Any, G: float, disp: bool, dl: Any,
-               dd: Any, du: Any, x1: Any, x2: Any, dz: Any) -> bool:
-    """Newton step ``dz`` of the bordered tridiagonal system ``A x₁ = −R``, ``A x₂ = m``
-    (``A``: diagonal ``diag``, off-diagonals ``off``), ``δP = (mᵀx₁ − G)/(mᵀx₂)``; False if
-    singular or not finite. The solve is LAPACK dgtsv's Gaussian elimination with partial
-    pivoting for both right-hand sides, operation for operation, with the running row held
-    in registers (``dl``, ``dd``, ``du`` receive the factors, ``x1``, ``x2`` the solutions)."""
-    # forward elimination; row i (d_i, du_i, b1_i, b2_i) is carried, row i + 1 read fresh
-    d_i = diag[0]
-    du_i = off
-    b1_i = -R[0]
-    b2_i = m[0]
-    for i in range(n - 1):
-        d_n = diag[i + 1]
-        b1_n = -R[i + 1]
-        b2_n = m[i + 1]
-        if abs(d_i) >= abs(off):
-            if d_i == 0.0:
-                return False
-            fact = off / d_i
-            d_n = d_n - fact * du_i
-            b1_n = b1_n - fact * b1_i
-            b2_n = b2_n - fact * b2_i
-            dl[i] = 0.0
-            du_n = off
-        else:
-            fact = d_i / off
-            d_i, temp = off, d_n
-            d_n = du_i - fact * temp
-            if i < n - 2:
-                dl[i] = off
-                du_n = -fact * off
-            else:
-                dl[i] = 0.0
-                du_n = off
-            du_i = temp
-            b1_i, b1_n = b1_n, b1_i - fact * b1_n
-            b2_i, b2_n = b2_n, b2_i - fact * b2_n
-        dd[i] = d_i
-        du[i] = du_i
-        x1[i] = b1_i
-        x2[i] = b2_i
-        d_i, du_i, b1_i, b2_i = d_n, du_n, b1_n, b2_n
-    if d_i == 0.0:
-        return False
-    # back substitution, the two previous solution values carried
-    y1 = b1_i / d_i
-    y2 = b2_i / d_i
+def _direction(n: int, m: Any, G: float, disp: bool, regular: bool, W: Any, s: int,
+               dz: Any) -> tuple[bool, float, float]:
+    """Newton step ``dz`` of the bordered tridiagonal system from slot ``s``'s forward
+    elimination (:func:`_evaluate`): back substitution (dgtsv's, the two previous solution
+    values carried; ``x1``, ``x2`` overwritten), ``δP = (mᵀx₁ − G)/(mᵀx₂)``. Returns ``(ok,
+    Rᵀdz, mᵀdz)`` (the line search's slope terms), ``ok`` False if singular or not finite."""
+    o = NROWS * s
+    R = W[o + ROW_RR]
+    dl, dd, du, x1, x2 = W[o + ROW_DL], W[o + ROW_DD], W[o + ROW_DU], W[o + ROW_X1], W[o + ROW_X2]
+    if not regular:
+        return False, 0.0, 0.0
+    y1 = x1[n - 1] / dd[n - 1]
+    y2 = x2[n - 1] / dd[n - 1]
     x1[n - 1] = y1
     x2[n - 1] = y2
     if n > 1:
@@ -171,6 +209,9 @@ def _direction(n: int, m: Any, off: float, R: Any, diag: Any, G: float, disp: bo
             x2[i] = v2
             z1, y1 = y1, v1
             z2, y2 = y2, v2
+    s0 = 0.0
+    mdz = 0.0
+    ok = True
     if disp:
         a = 0.0
         ac = 0.0
@@ -180,16 +221,22 @@ def _direction(n: int, m: Any, off: float, R: Any, diag: Any, G: float, disp: bo
             b += m[i] * x2[i]
         dP = ((a - G) + ac) / b
         for i in range(n):
-            dz[i] = x1[i] - dP * x2[i]
+            v = x1[i] - dP * x2[i]
+            dz[i] = v
+            s0 += R[i] * v
+            mdz += m[i] * v
+            ok = ok and math.isfinite(v)
         dz[n] = dP
     else:
         for i in range(n):
-            dz[i] = x1[i]
+            v = x1[i]
+            dz[i] = v
+            s0 += R[i] * v
+            mdz += m[i] * v
+            ok = ok and math.isfinite(v)
         dz[n] = 0.0
-    for i in range(n + 1):
-        if not math.isfinite(dz[i]):
-            return False
-    return True
+    ok = ok and math.isfinite(dz[n])
+    return ok, s0, mdz
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -201,44 +248,42 @@ def _admissible(z: Any, n: int, lo: float, hi: float) -> bool:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _move(trial: Any, z: Any, alpha: float, dz: Any, n: int, lo: float, hi: float) -> bool:
+    """``trial = z + α dz``; whether it is admissible (``λ`` inside the domain, ``P``
+    finite). Stops at the first inadmissible node (the trial is then discarded)."""
+    for i in range(n):
+        v = z[i] + alpha * dz[i]
+        trial[i] = v
+        if not (v > lo and v < hi):
+            return False
+    trial[n] = z[n] + alpha * dz[n]
+    return math.isfinite(trial[n])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any,
                         lower: Any, fp: Any, disp: bool, has_shift: bool, has_res: bool,
                         max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any,
-                        coefs: Any) -> tuple[int, int, float]:
+                        coefs: Any, W: Any) -> tuple[int, int, float]:
     """Newton solve from ``z0``, the last iterate written to ``out``; ``fp = [h, κ, η, Δt, p_f,
-    w, p_scale, tol, λ_lo, λ_hi, control value]``. Returns ``(reason code, iterations,
-    max|r|)``, code 0 when converged (see :data:`.compiled.REASONS`)."""
+    w, p_scale, tol, λ_lo, λ_hi, control value]``; ``W`` the work array (:data:`NWORK` rows of
+    ``N + 1``; three slots — the iterate, the trial, the watchdog's — and the shared rows;
+    on return its energy rows hold ``φ, φ', φ''`` of the last iterate). Returns ``(reason
+    code, iterations, max|r|)``, code 0 when converged (see :data:`.compiled.REASONS`)."""
     n = z0.shape[0] - 1
-    z = z0.copy()
-    h, kappa, tol, lo, hi = fp[0], fp[1], fp[7], fp[8], fp[9]
-    off = -kappa / h
-    r = np.empty(n + 1)
-    R = np.empty(n)
-    diag = np.empty(n)
-    rt = np.empty(n + 1)
-    Rt = np.empty(n)
-    diagt = np.empty(n)
-    r2 = np.empty(n + 1)
-    R2 = np.empty(n)
-    diag2 = np.empty(n)
-    dz = np.empty(n + 1)
-    dz2 = np.empty(n + 1)
-    trial = np.empty(n + 1)
-    trial2 = np.empty(n + 1)
-    dl = np.empty(max(n - 1, 1))
-    du = np.empty(max(n - 1, 1))
-    dd = np.empty(n)
-    x1 = np.empty(n)
-    x2 = np.empty(n)
-    e0 = np.empty(n)
-    e1 = np.empty(n)
-    e2 = np.empty(n)
+    cur, tri, wd = 0, 1, 2  # the slots of the iterate, the trial and the watchdog's trial
+    lo, hi = fp[8], fp[9]
+    tol = fp[7]
+    dz = W[ROW_DZ]
+    dz2 = W[ROW_DZ2]
+    z = W[NROWS * cur + ROW_PT]
+    z[:] = z0
     if not _admissible(z, n, lo, hi):
         out[:] = z
         return 1, 0, math.inf
-    merit, G, f, rmax, fin, scale = _evaluate(z, n, m, kd, lam_n, shift, lam_s, lower, fp, disp,
-                                       has_shift, has_res, kinds, params, factors, knots,
-                                       coefs, r, R, diag, e0, e1, e2)
+    merit, G, f, rmax, fin, scale, reg = _evaluate(z, n, m, kd, lam_n, shift, lam_s, lower, fp,
+                                                   disp, has_shift, has_res, kinds, params,
+                                                   factors, knots, coefs, W, cur)
     if not fin:
         out[:] = z
         return 2, 0, math.inf
@@ -246,28 +291,22 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
         if rmax <= tol:
             out[:] = z
             return 0, it - 1, rmax
-        if not _direction(n, m, off, R, diag, G, disp, dl, dd, du, x1, x2, dz):
+        ok, s0, mdz = _direction(n, m, G, disp, reg, W, cur, dz)
+        if not ok:
             out[:] = z
             return 3, it, rmax
         # Armijo search on the potential Π (slope RᵀΔλ − P mᵀΔλ under displacement control)
-        s0 = 0.0
-        mdz = 0.0
-        for i in range(n):
-            s0 += R[i] * dz[i]
-            mdz += m[i] * dz[i]
         if disp:
             s0 = s0 - z[n] * mdz
+        trial = W[NROWS * tri + ROW_PT]
         found = False
         if s0 < 0.0 and -s0 > MERIT_NOISE * scale:  # as newton._potential_search
             alpha = 1.0
             while alpha >= 2.0**-14:
-                for i in range(n + 1):
-                    trial[i] = z[i] + alpha * dz[i]
-                if _admissible(trial, n, lo, hi):
-                    mt, Gt, ft, rmt, fint, sct = _evaluate(trial, n, m, kd, lam_n, shift, lam_s,
-                                                      lower, fp, disp, has_shift, has_res,
-                                                      kinds, params, factors, knots, coefs,
-                                                      rt, Rt, diagt, e0, e1, e2)
+                if _move(trial, z, alpha, dz, n, lo, hi):
+                    mt, Gt, ft, rmt, fint, sct, regt = _evaluate(
+                        trial, n, m, kd, lam_n, shift, lam_s, lower, fp, disp, has_shift,
+                        has_res, kinds, params, factors, knots, coefs, W, tri)
                     if math.isfinite(mt) and mt <= merit + 1e-4 * alpha * s0 and fint:
                         found = True
                         break
@@ -276,33 +315,27 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
             alpha = 1.0
             while True:
                 ok = False
-                for i in range(n + 1):
-                    trial[i] = z[i] + alpha * dz[i]
-                if _admissible(trial, n, lo, hi):
-                    mt, Gt, ft, rmt, fint, sct = _evaluate(trial, n, m, kd, lam_n, shift, lam_s,
-                                                      lower, fp, disp, has_shift, has_res,
-                                                      kinds, params, factors, knots, coefs,
-                                                      rt, Rt, diagt, e0, e1, e2)
+                if _move(trial, z, alpha, dz, n, lo, hi):
+                    mt, Gt, ft, rmt, fint, sct, regt = _evaluate(
+                        trial, n, m, kd, lam_n, shift, lam_s, lower, fp, disp, has_shift,
+                        has_res, kinds, params, factors, knots, coefs, W, tri)
                     if math.isfinite(ft):
                         if ft <= (1.0 - 1e-4 * alpha) * f:
                             ok = True
                         elif alpha == 1.0:
                             # watchdog: accept a full step if one more full step lowers |r|
-                            if _direction(n, m, off, Rt, diagt, Gt, disp, dl, dd, du, x1, x2,
-                                          dz2):
-                                for i in range(n + 1):
-                                    trial2[i] = trial[i] + dz2[i]
-                                if _admissible(trial2, n, lo, hi):
-                                    m2, G2, f2, rm2, fin2, sc2 = _evaluate(
-                                        trial2, n, m, kd, lam_n, shift, lam_s, lower, fp, disp,
-                                        has_shift, has_res, kinds, params, factors, knots,
-                                        coefs, r2, R2, diag2, e0, e1, e2)
+                            okd, _, _ = _direction(n, m, Gt, disp, regt, W, tri, dz2)
+                            if okd:
+                                trial2 = W[NROWS * wd + ROW_PT]
+                                if _move(trial2, trial, 1.0, dz2, n, lo, hi):
+                                    m2, G2, f2, rm2, fin2, sc2, reg2 = _evaluate(
+                                        trial2, n, m, kd, lam_n, shift, lam_s, lower, fp,
+                                        disp, has_shift, has_res, kinds, params, factors,
+                                        knots, coefs, W, wd)
                                     if math.isfinite(f2) and f2 <= (1.0 - 1e-4) * f:
-                                        trial, trial2 = trial2, trial
-                                        rt, r2 = r2, rt
-                                        Rt, R2 = R2, Rt
-                                        diagt, diag2 = diag2, diagt
-                                        mt, Gt, ft, rmt, sct = m2, G2, f2, rm2, sc2
+                                        tri, wd = wd, tri
+                                        trial = trial2
+                                        mt, Gt, ft, rmt, sct, regt = m2, G2, f2, rm2, sc2, reg2
                                         ok = True
                 if ok:
                     break
@@ -310,11 +343,9 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
                 if alpha < 2.0**-14:
                     out[:] = z
                     return 4, it, rmax
-        z, trial = trial, z
-        r, rt = rt, r
-        R, Rt = Rt, R
-        diag, diagt = diagt, diag
-        merit, G, f, rmax, scale = mt, Gt, ft, rmt, sct
+        cur, tri = tri, cur
+        z = trial
+        merit, G, f, rmax, scale, reg = mt, Gt, ft, rmt, sct, regt
     out[:] = z
     return (0 if rmax <= tol else 5), max_iter, rmax
 
@@ -385,13 +416,15 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
                disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
                window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
                kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
-               knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any) -> int:
+               knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any,
+               W: Any) -> int:
     """One whole frictionless step of :meth:`.model.ColumnModel.step` (history point, Newton
     tolerance, predictor, projection, Newton with its retry from ``λ_n``, the energy budget
     and the internal variables), for the compiled path's per-step cost. ``fp = [h, κ, η, p_f,
     w, p_scale, newton_tol, λ_lo, λ_hi, L]``. Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
     viscous, resistance, iterations, max|r|, Δt*]``; returns the reason code (0 converged,
-    6: a non-finite new state)."""
+    6: a non-finite new state). ``W``: :func:`frictionless_newton`'s work array
+    (``(NWORK, N + 1)``; its energy rows then hold ``φ, φ', φ''`` of ``λ`` when converged)."""
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
@@ -426,7 +459,7 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
                 z0[i] += shift_c
         code, its, rmax = frictionless_newton(z0, out, m, kd, lam_star, shift, lam_s, lower,
                                               fpn, disp, has_shift, has_res, max_iter, kinds,
-                                              params, factors, knots, coefs)
+                                              params, factors, knots, coefs, W)
     res[4] = its
     res[5] = rmax
     res[6] = dt_eff

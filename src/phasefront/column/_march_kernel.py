@@ -24,7 +24,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from ._frictionless_kernel import fused_step, step_setup
+from ._frictionless_kernel import NWORK, fused_step, step_setup
 from ._janssen_kernel import janssen_newton
 from ._step_kernel import advance, diagnostics, milne, spinodal_limit
 
@@ -185,6 +185,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
     maxcuts = cuts.shape[0]
     res = np.empty(8)
     dg = np.empty(8)
+    W = np.empty((NWORK, n + 1))  # the Newton's work array, once per call
     nr = 0
     nc = 0
     code = BUDGET
@@ -239,7 +240,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
             c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, disp, cval, S[head, P],
                            S[head, D], LSr[head], has_res, window, fj[4], fj[5], shift,
                            has_shift, m, kd, fp, max_it, kinds, params, factors, knots, coefs,
-                           Lr[tr], Ur[tr], LSr[tr], res)
+                           Lr[tr], Ur[tr], LSr[tr], res, W)
             wall = 0.0
         its = res[4]
         resid = res[5]

@@ -239,7 +239,7 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
                            mx.lam_L if mx is not None else 1.0,
                            sh if sh is not None else _zeros(n), sh is not None, g.weights,
                            model._kd, fp, model.scene.numerics.max_newton, *model.table, lam, u,
-                           lam_s_new, res)
+                           lam_s_new, res, np.empty((kern.NWORK, n + 1)))
     its, resid = int(res[4]), float(res[5])
     if code != 0:
         return StepOutcome(None, False, its, REASONS[code] if code < 6 else "nan", resid)
