@@ -24,9 +24,10 @@ from typing import Any
 import numba
 import numpy as np
 
-from ._frictionless_kernel import NWORK, fused_step, step_setup
+from ._energy_kernel import energy_arrays
+from ._frictionless_kernel import NWORK, ROW_E0, ROW_E1, ROW_E2, fused_step, step_setup
 from ._janssen_kernel import janssen_newton
-from ._step_kernel import advance, diagnostics, milne, spinodal_limit
+from ._step_kernel import advance, diagnostics_from, milne, spinodal_from, spinodal_offdiagonal
 
 __all__ = ["march", "janssen_step", "control_value", "ROW_KEYS", "NRING"]
 
@@ -186,6 +187,12 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
     res = np.empty(8)
     dg = np.empty(8)
     W = np.empty((NWORK, n + 1))  # the Newton's work array, once per call
+    e0, e1, e2 = W[ROW_E0], W[ROW_E1], W[ROW_E2]
+    # φ'' of the head state for the step limit (evaluated here once, then kept from the
+    # accepted step's energy), and the limit's constant off-diagonal
+    d2_head = np.empty(n)
+    energy_arrays(Lr[iv[HEAD]], n, kinds, params, factors, knots, coefs, e0, e1, d2_head)
+    off_lim = spinodal_offdiagonal(m, kappa, h)
     nr = 0
     nc = 0
     code = BUDGET
@@ -215,8 +222,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         if oi < nouts:
             t_stop = min(t_stop, outs[oi])
         dt_next = fv[0]
-        limit = spinodal_limit(Lr[head], m, kd, kappa, h, eta, min(dt_next, dt_max), f_lim,
-                               kinds, params, factors, knots, coefs)
+        limit = spinodal_from(d2_head, m, kd, eta, min(dt_next, dt_max), f_lim, off_lim)
         dt = max(min(dt_next, dt_max, limit), dt_min)
         if t + dt >= t_stop - 1e-9 * dt or t + 1.5 * dt > t_stop:
             dt = t_stop - t if t + dt >= t_stop - 1e-9 * dt else 0.5 * (t_stop - t)
@@ -283,8 +289,9 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         visc = S[head, VISC] + res[2]
         wall = S[head, WALL] + wall
         resist = S[head, RESIST] + res[3]
-        diagnostics(lam, X, m, h, level, has_mx, kappa, shift, has_shift, kinds, params,
-                    factors, knots, coefs, dg)
+        if has_uw:  # (the frictionless Newton left φ, φ', φ'' of λ in W's energy rows)
+            energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+        diagnostics_from(lam, e0, X, m, h, level, has_mx, kappa, shift, has_shift, dg)
         row = rows[nr]
         row[0], row[1], row[2], row[3], row[4] = t_new, dts, dn, Pn, Pr[tr, n - 1]
         row[5], row[6], row[7], row[8], row[9] = dg[2], dg[0], dg[3] / Lc, dg[1], dg[4]
@@ -306,6 +313,8 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         st[T], st[DT], st[D], st[P], st[WORK] = t_new, dts, dn, Pn, work
         st[VISC], st[WALL], st[RESIST] = visc, wall, resist
         iv[HEAD] = tr
+        for i in range(n):
+            d2_head[i] = e2[i]
         iv[NLEV] = min(nlev + 1, 4)
         iv[STEP] += 1
         iv[NEWTON] += int(its)

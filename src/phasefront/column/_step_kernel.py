@@ -17,7 +17,8 @@ import numpy as np
 
 from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
 
-__all__ = ["spinodal_limit", "advance", "diagnostics", "milne"]
+__all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "advance", "diagnostics",
+           "diagnostics_from", "milne"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -113,19 +114,40 @@ def _smallest_eigenvalue(diag: Any, off: Any, lo: float, hi: float) -> float:
 
 
 @numba.njit(**_NJ)
+def spinodal_offdiagonal(m: Any, kappa: float, h: float) -> Any:
+    """Off-diagonal ``−(κ/h)/√(m_i m_{i+1})`` of the scaled Hessian of
+    :func:`spinodal_limit` (constant over a run)."""
+    n = m.shape[0]
+    off = np.empty(max(n - 1, 1))
+    for i in range(n - 1):
+        off[i] = (-kappa / h) / math.sqrt(m[i] * m[i + 1])
+    return off
+
+
+@numba.njit(**_NJ)
 def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float, dt: float,
                    f: float, kinds: Any, params: Any, factors: Any, knots: Any,
                    coefs: Any) -> float:
     """:meth:`.model.ColumnModel.max_step`: ``inf`` unless the incremental Hessian
     ``diag(m (φ'' + η/Δt*)) + κK`` loses definiteness within the proposed ``dt``; then
     ``0.8 η f/(−μ)``, ``μ`` the smallest eigenvalue of ``M^{-1/2}(diag(m φ'') + κK)M^{-1/2}``
-    (bisection with Sturm counts to full precision). ``f = 1.5`` for BDF2, 1 for Euler. The
-    Sturm count at ``σ = −0.8 η f/dt`` decides first whether the limit binds (``μ < σ``)."""
+    (bisection with Sturm counts to full precision). ``f = 1.5`` for BDF2, 1 for Euler.
+    :func:`spinodal_from` with ``φ''`` evaluated here."""
     n = lam.shape[0]
     e0 = np.empty(n)
     e1 = np.empty(n)
     d2 = np.empty(n)
     energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, d2)
+    return spinodal_from(d2, m, kd, eta, dt, f, spinodal_offdiagonal(m, kappa, h))
+
+
+@numba.njit(**_NJ)
+def spinodal_from(d2: Any, m: Any, kd: Any, eta: float, dt: float, f: float,
+                  off: Any) -> float:
+    """:func:`spinodal_limit` from ``φ''`` at the nodes (``d2``, at least ``N`` long) and the
+    off-diagonal of :func:`spinodal_offdiagonal`. The Sturm count at ``σ = −0.8 η f/dt``
+    decides first whether the limit binds (``μ < σ``)."""
+    n = m.shape[0]
     d2_min = np.inf
     for i in range(n):
         d2_min = min(d2_min, d2[i])
@@ -134,11 +156,8 @@ def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float
     if eta / (dt / f) > -d2_min / 0.8:
         return np.inf
     diag = np.empty(n)
-    off = np.empty(max(n - 1, 1))
     for i in range(n):
         diag[i] = (m[i] * d2[i] + kd[i]) / m[i]
-    for i in range(n - 1):
-        off[i] = (-kappa / h) / math.sqrt(m[i] * m[i + 1])
     sigma = -0.8 * eta * f / dt
     if _count_below(diag, off, sigma) == 0:
         return np.inf  # μ ≥ σ: the limit is at least dt, it does not bind
@@ -202,12 +221,21 @@ def diagnostics(lam: Any, X: Any, m: Any, h: float, level: float, has_mx: bool, 
                 shift: Any, has_shift: bool, kinds: Any, params: Any, factors: Any, knots: Any,
                 coefs: Any, out: Any) -> None:
     """The column's history diagnostics in one pass (``ColumnModel.diagnostics``):
-    ``out = [X_f, H domains, x_f, H length, stored energy, ∫λ dX, min λ, max λ]``."""
+    ``out = [X_f, H domains, x_f, H length, stored energy, ∫λ dX, min λ, max λ]``;
+    :func:`diagnostics_from` with ``φ`` evaluated here."""
     n = lam.shape[0]
     e0 = np.empty(n)
     e1 = np.empty(n)
     e2 = np.empty(n)
     energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    diagnostics_from(lam, e0, X, m, h, level, has_mx, kappa, shift, has_shift, out)
+
+
+@numba.njit(**_NJ)
+def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, has_mx: bool,
+                     kappa: float, shift: Any, has_shift: bool, out: Any) -> None:
+    """:func:`diagnostics` from ``φ`` at the nodes (``e0``, at least ``N`` long)."""
+    n = lam.shape[0]
     stored = 0.0
     grad = 0.0
     integral = 0.0
