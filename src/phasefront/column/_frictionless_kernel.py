@@ -23,12 +23,12 @@ import numba
 import numpy as np
 
 from ._energy_kernel import energy_arrays, stress_point
-from ._step_kernel import advance
+from ._step_kernel import advance, step_setup
 from .newton import MERIT_NOISE
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
-__all__ = ["frictionless_newton", "fused_step", "step_setup", "NWORK", "ROW_E0", "ROW_E2"]
+__all__ = ["frictionless_newton", "fused_step", "NWORK", "ROW_E0", "ROW_E1", "ROW_E2"]
 
 #: rows of one slot of the Newton work array: the point, ``r``, ``R``, the Jacobian diagonal,
 #: the forward elimination's ``dl, dd, du`` and right-hand sides ``x1, x2``
@@ -348,67 +348,6 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
         merit, G, f, rmax, scale, reg = mt, Gt, ft, rmt, sct, regt
     out[:] = z
     return (0 if rmax <= tol else 5), max_iter, rmax
-
-
-@numba.njit(**_NJ, inline="always")
-def _ramp(x: float) -> float:
-    zc = min(max(x, 0.0), 1.0)
-    return zc * zc * (3.0 - 2.0 * zc)
-
-
-@numba.njit(**_NJ)
-def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               disp: bool, cval: float, d_n: float, window: bool, lam_H: float, lam_L: float,
-               h: float, kappa: float, eta: float, p_scale: float, ntol: float, lo: float,
-               hi: float, L: float, two: float) -> tuple[Any, float, float, Any, bool, Any]:
-    """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
-    computes it: the history point ``(λ*, Δt*)`` (BDF2 with ω = Δt/Δt_n, backward Euler on the
-    first step), the Newton tolerance with its round-off floor, the predictor (uniform
-    compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
-    it leaves the domain) and whether it moved, and the resistance's lower bound ``−χ(λ_n)``.
-    ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
-    ``x ** 2`` does; a literal 2 compiles to ``x * x``, which differs from it by an ulp now and
-    then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
-    n = lam_n.shape[0]
-    lam_star = np.empty(n)
-    if bdf2 and dt_n > 0.0 and has_prev:
-        om = dt / dt_n
-        a = (1 + om) ** two / (1 + 2 * om)
-        b = om * om / (1 + 2 * om)
-        dt_eff = dt * (1 + om) / (1 + 2 * om)
-        for i in range(n):
-            lam_star[i] = a * lam_n[i] - b * lam_prev[i]
-    else:
-        dt_eff = dt
-        for i in range(n):
-            lam_star[i] = lam_n[i]
-    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
-    tol = max(ntol, floor / p_scale)
-    guess = np.empty(n)
-    moved = False
-    for i in range(n):
-        guess[i] = lam_n[i]
-    if disp:
-        for i in range(n):
-            guess[i] = lam_n[i] - (cval - d_n) / L
-        moved = True
-    if dt_n > 0 and has_prev:
-        for i in range(n):
-            guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
-        moved = True
-    if moved:
-        for i in range(n):
-            if not (guess[i] > lo and guess[i] < hi):
-                moved = False
-                for j in range(n):
-                    guess[j] = lam_n[j]
-                break
-    lower = np.zeros(n)
-    if window:
-        wd = 0.1 * (lam_L - lam_H)
-        for i in range(n):
-            lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
-    return lam_star, dt_eff, tol, guess, moved, lower
 
 
 @numba.njit(**_NJ)

@@ -25,9 +25,10 @@ import numba
 import numpy as np
 
 from ._energy_kernel import energy_arrays
-from ._frictionless_kernel import NWORK, ROW_E0, ROW_E1, ROW_E2, fused_step, step_setup
+from ._frictionless_kernel import NWORK, ROW_E0, ROW_E1, ROW_E2, fused_step
 from ._janssen_kernel import janssen_newton
-from ._step_kernel import advance, diagnostics_from, milne, spinodal_from, spinodal_offdiagonal
+from ._step_kernel import (advance, diagnostics_from, milne, spinodal_from, spinodal_offdiagonal,
+                           step_setup)
 
 __all__ = ["march", "janssen_step", "control_value", "ROW_KEYS", "NRING"]
 

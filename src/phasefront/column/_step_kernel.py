@@ -1,5 +1,6 @@
 """Compiled per-step work of the column around the Newton solve (numba): the spinodal step
-limit, the energy-budget update, the history row's diagnostics and Milne's error estimate.
+limit, the step's setup (history point, tolerance, predictor), the energy-budget update, the
+history row's diagnostics and Milne's error estimate.
 
 Twins of :meth:`.model.ColumnModel.max_step`, ``_advance``, ``diagnostics`` and
 :func:`phasefront.stepping.time_error.step_error`, in one pass over the nodes each, so the
@@ -17,8 +18,8 @@ import numpy as np
 
 from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
 
-__all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "advance", "diagnostics",
-           "diagnostics_from", "milne"]
+__all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "step_setup", "advance",
+           "diagnostics", "diagnostics_from", "milne"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -173,6 +174,67 @@ def spinodal_from(d2: Any, m: Any, kd: Any, eta: float, dt: float, f: float,
     if mu >= 0.0:
         return np.inf
     return 0.8 * eta / (-mu) * f
+
+
+@numba.njit(**_NJ, inline="always")
+def _ramp(x: float) -> float:
+    zc = min(max(x, 0.0), 1.0)
+    return zc * zc * (3.0 - 2.0 * zc)
+
+
+@numba.njit(**_NJ)
+def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
+               disp: bool, cval: float, d_n: float, window: bool, lam_H: float, lam_L: float,
+               h: float, kappa: float, eta: float, p_scale: float, ntol: float, lo: float,
+               hi: float, L: float, two: float) -> tuple[Any, float, float, Any, bool, Any]:
+    """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
+    computes it: the history point ``(λ*, Δt*)`` (BDF2 with ω = Δt/Δt_n, backward Euler on the
+    first step), the Newton tolerance with its round-off floor, the predictor (uniform
+    compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
+    it leaves the domain) and whether it moved, and the resistance's lower bound ``−χ(λ_n)``.
+    ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
+    ``x ** 2`` does; a literal 2 compiles to ``x * x``, which differs from it by an ulp now and
+    then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
+    n = lam_n.shape[0]
+    lam_star = np.empty(n)
+    if bdf2 and dt_n > 0.0 and has_prev:
+        om = dt / dt_n
+        a = (1 + om) ** two / (1 + 2 * om)
+        b = om * om / (1 + 2 * om)
+        dt_eff = dt * (1 + om) / (1 + 2 * om)
+        for i in range(n):
+            lam_star[i] = a * lam_n[i] - b * lam_prev[i]
+    else:
+        dt_eff = dt
+        for i in range(n):
+            lam_star[i] = lam_n[i]
+    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
+    tol = max(ntol, floor / p_scale)
+    guess = np.empty(n)
+    moved = False
+    for i in range(n):
+        guess[i] = lam_n[i]
+    if disp:
+        for i in range(n):
+            guess[i] = lam_n[i] - (cval - d_n) / L
+        moved = True
+    if dt_n > 0 and has_prev:
+        for i in range(n):
+            guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
+        moved = True
+    if moved:
+        for i in range(n):
+            if not (guess[i] > lo and guess[i] < hi):
+                moved = False
+                for j in range(n):
+                    guess[j] = lam_n[j]
+                break
+    lower = np.zeros(n)
+    if window:
+        wd = 0.1 * (lam_L - lam_H)
+        for i in range(n):
+            lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
+    return lam_star, dt_eff, tol, guess, moved, lower
 
 
 @numba.njit(**_NJ)
