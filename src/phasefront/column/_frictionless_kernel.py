@@ -34,10 +34,10 @@ __all__ = ["frictionless_newton", "fused_step", "NWORK", "ROW_E0", "ROW_E1", "RO
 #: the forward elimination's ``dl, dd, du`` and right-hand sides ``x1, x2``
 ROW_PT, ROW_R, ROW_RR, ROW_DIAG, ROW_DL, ROW_DD, ROW_DU, ROW_X1, ROW_X2 = range(9)
 NROWS = 9
-#: the shared rows after the three slots: the two steps and the energy ``φ, φ', φ''``
-ROW_DZ, ROW_DZ2, ROW_E0, ROW_E1, ROW_E2 = range(3 * NROWS, 3 * NROWS + 5)
-NWORK = 3 * NROWS + 5
-
+#: the shared rows after the three slots: the two steps, the energy ``φ, φ', φ''`` and two
+#: scratch rows of :func:`_evaluate`
+ROW_DZ, ROW_DZ2, ROW_E0, ROW_E1, ROW_E2, ROW_T1, ROW_T2 = range(3 * NROWS, 3 * NROWS + 7)
+NWORK = 3 * NROWS + 7
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -59,11 +59,12 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     ``W`` (and ``φ, φ', φ''`` into its energy rows); returns ``(merit, G, |r|², max|r|, finite,
     merit scale, regular)``. The sums that cancel (Π, ``G``) are compensated (Neumaier).
 
-    The same pass runs the forward elimination of the Newton system ``A x₁ = −R``,
-    ``A x₂ = m`` (``A`` = ``diag`` with off-diagonals ``−κ/h``; LAPACK dgtsv's Gaussian
-    elimination with partial pivoting, operation for operation, the running row held in
-    registers) into the slot's ``dl, dd, du, x1, x2`` rows, for :func:`_direction` to finish:
-    its dependency chain then runs beside the node's arithmetic instead of after it.
+    Two passes: the pointwise terms (no loop-carried dependency, so the divisions pipeline),
+    then, in node order, the sums and the forward elimination of the Newton system
+    ``A x₁ = −R``, ``A x₂ = m`` (``A`` = ``diag`` with off-diagonals ``−κ/h``; LAPACK dgtsv's
+    Gaussian elimination with partial pivoting, operation for operation, the running row held
+    in registers) into the slot's ``dl, dd, du, x1, x2`` rows, for :func:`_direction` to
+    finish: the elimination's dependency chain runs beside the sums instead of after them.
     ``regular`` is False when elimination met a zero pivot (dgtsv's singular exit)."""
     h, kappa, eta, dt, p_f, w, p_scale = fp[0], fp[1], fp[2], fp[3], fp[4], fp[5], fp[6]
     cval = fp[10]
@@ -72,8 +73,28 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     r, R, diag = W[o + ROW_R], W[o + ROW_RR], W[o + ROW_DIAG]
     dl, dd, du, x1, x2 = W[o + ROW_DL], W[o + ROW_DD], W[o + ROW_DU], W[o + ROW_X1], W[o + ROW_X2]
     e0, e1, e2 = W[ROW_E0], W[ROW_E1], W[ROW_E2]
+    dfr, mpi = W[ROW_T1], W[ROW_T2]
     P = z[n] if disp else cval
     energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    # pointwise (no loop-carried dependency): differences, then residual and Jacobian diagonal
+    for i in range(n - 1):
+        dfr[i] = (z[i + 1] - z[i]) / h
+    for i in range(n):
+        x = z[i]
+        pi, sg, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
+                                  lower[i], eta, dt, p_f, w, has_shift, has_res)
+        if i == 0:
+            lap = -dfr[0] if n > 1 else 0.0
+        elif i == n - 1:
+            lap = 0.0 + dfr[i - 1]
+        else:
+            lap = -dfr[i] + dfr[i - 1]
+        Ri = m[i] * (sg + P) + kappa * lap
+        R[i] = Ri
+        r[i] = Ri / (m[i] * p_scale)
+        diag[i] = m[i] * ds + kd[i]
+        mpi[i] = m[i] * pi
+    # sequential: the sums in node order and the forward elimination
     pi_sum = 0.0
     pi_c = 0.0
     pi_abs = 0.0
@@ -83,7 +104,6 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     mlam = 0.0
     ff = 0.0
     rmax = 0.0
-    d_left = 0.0  # (λ_i − λ_{i−1})/h, the previous node's forward difference
     regular = True
     d_i = 0.0  # the elimination's running row i − 1: d, du, the two right-hand sides
     du_i = 0.0
@@ -91,33 +111,21 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     b2_i = 0.0
     for i in range(n):
         x = z[i]
-        pi, sg, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
-                                  lower[i], eta, dt, p_f, w, has_shift, has_res)
-        lap = 0.0
-        di = 0.0
         if i < n - 1:
-            step = z[i + 1] - x
-            di = step / h
-            lap = -di
-            grad += step ** 2
-        if i > 0:
-            lap = lap + d_left
-        d_left = di
-        Ri = m[i] * (sg + P) + kappa * lap
-        R[i] = Ri
-        ri = Ri / (m[i] * p_scale)
-        r[i] = ri
-        dg = m[i] * ds + kd[i]
-        diag[i] = dg
-        pi_sum, pi_c = _add(pi_sum, pi_c, m[i] * pi)
-        pi_abs += m[i] * abs(pi)
+            grad += (z[i + 1] - x) ** 2
+        mp = mpi[i]
+        pi_sum, pi_c = _add(pi_sum, pi_c, mp)
+        pi_abs += abs(mp)  # = m |π| (m > 0)
         G, G_c = _add(G, G_c, m[i] * (1.0 - x))
         mlam += m[i] * x
+        ri = r[i]
         ff += ri * ri
         a = abs(ri)
         if not a <= rmax:  # also catches NaN
             rmax = a
         # elimination step j = i − 1 (rows j and i)
+        dg = diag[i]
+        Ri = R[i]
         if i == 0:
             d_i = dg
             du_i = off
