@@ -78,6 +78,16 @@ def _spline_point(x: float, k0: int, nk: int, knots: Any, coefs: Any) -> tuple[f
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _quartic(x: float, k: float, l1: float, l2: float, m: float,
+             q: float) -> tuple[float, float, float]:
+    """The Quartic's ``(φ, φ', φ'')`` at ``x`` (as in :func:`_term_point`)."""
+    x1 = x - l1
+    x2 = x - l2
+    return (k * x1**2 * x2**2 + m * x + q, 2 * k * x1 * x2 * (x1 + x2) + m,
+            2 * k * (x1**2 + 4 * x1 * x2 + x2**2))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _term_point(kind: int, params: Any, k: int, x: float, knots: Any,
                 coefs: Any) -> tuple[float, float, float]:
     p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
@@ -95,11 +105,7 @@ def _term_point(kind: int, params: Any, k: int, x: float, knots: Any,
     if kind == 2:  # FrictionWork
         return p0 * (1 - x), -p0 + 0.0 * x, 0.0 * p0 + 0.0 * x
     if kind == 3:  # Quartic
-        kq, l1, l2, m, q = p0, p1, p2, params[k, 3], params[k, 4]
-        x1 = x - l1
-        x2 = x - l2
-        return (kq * x1**2 * x2**2 + m * x + q, 2 * kq * x1 * x2 * (x1 + x2) + m,
-                2 * kq * (x1**2 + 4 * x1 * x2 + x2**2))
+        return _quartic(x, p0, p1, p2, params[k, 3], params[k, 4])
     if kind == 4:  # TwoParabola
         a, b, c, EL, EH, s = p0, p1, p2, params[k, 3], params[k, 4], params[k, 5]
         f1 = 0.5 * EL * (x - a) ** 2
@@ -116,45 +122,65 @@ def _term_point(kind: int, params: Any, k: int, x: float, knots: Any,
     return _spline_point(x, int(p0), int(p1), knots, coefs)
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _put(phi: Any, d1: Any, d2: Any, i: int, a: float, b: float, c: float, f: float,
+         first: bool, with_phi: bool) -> None:
+    """Store (``first``) or add ``f (a, b, c)`` at node ``i``; ``φ`` only ``with_phi``."""
+    if f != 1.0:
+        a, b, c = f * a, f * b, f * c
+    if first:
+        if with_phi:
+            phi[i] = a
+        d1[i] = b
+        d2[i] = c
+    else:
+        if with_phi:
+            phi[i] = phi[i] + a
+        d1[i] = d1[i] + b
+        d2[i] = d2[i] + c
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _term_arrays(kind: int, params: Any, k: int, f: float, lam: Any, n: int, knots: Any,
-                 coefs: Any, phi: Any, d1: Any, d2: Any, first: bool) -> None:
-    """Add ``f φ_k`` (and derivatives) over ``lam[:n]``; the kind is tested once, so each loop
-    is tight."""
+                 coefs: Any, phi: Any, d1: Any, d2: Any, first: bool, with_phi: bool) -> None:
+    """Add ``f φ_k`` (and derivatives; ``φ`` only ``with_phi``, which skips the logarithm)
+    over ``lam[:n]``. One loop per kind, the kind and (for the quartic) the flags tested
+    outside it: the quartic's loop then vectorises (5× faster than with the tests inside);
+    the same operations either way."""
     p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
-    for i in range(n):
-        x = lam[i]
-        if kind == 3:
-            x1 = x - p1
-            x2 = x - p2
-            a = p0 * x1**2 * x2**2 + params[k, 3] * x + params[k, 4]
-            b = 2 * p0 * x1 * x2 * (x1 + x2) + params[k, 3]
-            c = 2 * p0 * (x1**2 + 4 * x1 * x2 + x2**2)
-        elif kind == 0:
-            y = (x - p1) / (1 - p1)
+    if kind == 3:
+        p3, p4 = params[k, 3], params[k, 4]
+        if first and f == 1.0 and with_phi:  # literal flags: the loop vectorises
+            for i in range(n):
+                a, b, c = _quartic(lam[i], p0, p1, p2, p3, p4)
+                _put(phi, d1, d2, i, a, b, c, 1.0, True, True)
+        elif first and f == 1.0:
+            for i in range(n):
+                a, b, c = _quartic(lam[i], p0, p1, p2, p3, p4)
+                _put(phi, d1, d2, i, a, b, c, 1.0, True, False)
+        else:
+            for i in range(n):
+                a, b, c = _quartic(lam[i], p0, p1, p2, p3, p4)
+                _put(phi, d1, d2, i, a, b, c, f, first, with_phi)
+    elif kind == 0:
+        for i in range(n):
+            y = (lam[i] - p1) / (1 - p1)
             if y > 0.0:
-                a = p0 * (1 - p1) ** 2 * (y - 1 - math.log(y))
+                a = p0 * (1 - p1) ** 2 * (y - 1 - math.log(y)) if with_phi else 0.0
                 b = p0 * (1 - p1) * (1 - 1 / y)
                 c = p0 / y**2
             else:
                 a = b = c = math.nan
-        elif kind == 1:
-            t = math.tanh((p1 - x) / p2)
-            a = -0.5 * p0 * (1 + t)
-            b = 0.5 * p0 / p2 * (1 - t**2)
-            c = p0 / p2**2 * t * (1 - t**2)
-        else:
-            a, b, c = _term_point(kind, params, k, x, knots, coefs)
-        if f != 1.0:
-            a, b, c = f * a, f * b, f * c
-        if first:
-            phi[i] = a
-            d1[i] = b
-            d2[i] = c
-        else:
-            phi[i] = phi[i] + a
-            d1[i] = d1[i] + b
-            d2[i] = d2[i] + c
+            _put(phi, d1, d2, i, a, b, c, f, first, with_phi)
+    elif kind == 1:
+        for i in range(n):
+            t = math.tanh((p1 - lam[i]) / p2)
+            _put(phi, d1, d2, i, -0.5 * p0 * (1 + t), 0.5 * p0 / p2 * (1 - t**2),
+                 p0 / p2**2 * t * (1 - t**2), f, first, with_phi)
+    else:
+        for i in range(n):
+            a, b, c = _term_point(kind, params, k, lam[i], knots, coefs)
+            _put(phi, d1, d2, i, a, b, c, f, first, with_phi)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -163,51 +189,18 @@ def energy_arrays(lam: Any, n: int, kinds: Any, params: Any, factors: Any, knots
     """``φ, φ', φ''`` over ``lam[:n]`` into ``phi``, ``d1``, ``d2``, term by term (the numpy
     reference's order of summation)."""
     for k in range(kinds.shape[0]):
-        _term_arrays(kinds[k], params, k, factors[k], lam, n, knots, coefs, phi, d1, d2, k == 0)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _term_derivs(kind: int, params: Any, k: int, f: float, lam: Any, n: int, knots: Any,
-                 coefs: Any, d1: Any, d2: Any, first: bool) -> None:
-    """:func:`_term_arrays` without ``φ`` (the same ``φ'``, ``φ''`` to the bit; no logarithm)."""
-    p0, p1, p2 = params[k, 0], params[k, 1], params[k, 2]
-    for i in range(n):
-        x = lam[i]
-        if kind == 3:
-            x1 = x - p1
-            x2 = x - p2
-            b = 2 * p0 * x1 * x2 * (x1 + x2) + params[k, 3]
-            c = 2 * p0 * (x1**2 + 4 * x1 * x2 + x2**2)
-        elif kind == 0:
-            y = (x - p1) / (1 - p1)
-            if y > 0.0:
-                b = p0 * (1 - p1) * (1 - 1 / y)
-                c = p0 / y**2
-            else:
-                b = c = math.nan
-        elif kind == 1:
-            t = math.tanh((p1 - x) / p2)
-            b = 0.5 * p0 / p2 * (1 - t**2)
-            c = p0 / p2**2 * t * (1 - t**2)
-        else:
-            _, b, c = _term_point(kind, params, k, x, knots, coefs)
-        if f != 1.0:
-            b, c = f * b, f * c
-        if first:
-            d1[i] = b
-            d2[i] = c
-        else:
-            d1[i] = d1[i] + b
-            d2[i] = d2[i] + c
+        _term_arrays(kinds[k], params, k, factors[k], lam, n, knots, coefs, phi, d1, d2, k == 0,
+                     True)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def energy_derivs(lam: Any, n: int, kinds: Any, params: Any, factors: Any, knots: Any,
                   coefs: Any, d1: Any, d2: Any) -> None:
-    """``φ'``, ``φ''`` of :func:`energy_arrays` (bit for bit) without ``φ``: what a Newton
-    iteration needs."""
+    """``φ'``, ``φ''`` of :func:`energy_arrays` (bit for bit) without ``φ`` (no logarithm):
+    what a Newton iteration needs."""
     for k in range(kinds.shape[0]):
-        _term_derivs(kinds[k], params, k, factors[k], lam, n, knots, coefs, d1, d2, k == 0)
+        _term_arrays(kinds[k], params, k, factors[k], lam, n, knots, coefs, d1, d1, d2, k == 0,
+                     False)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
