@@ -4,14 +4,15 @@
 Same unknowns ``z = [λ_0 … λ_N, P]``, residual scaling, bordered tridiagonal direction
 (``A x₁ = −R``, ``A x₂ = m``, ``δP = (mᵀx₁ − G)/(mᵀx₂)``, LAPACK ``gtsv``'s partial-pivoting
 elimination), Armijo search on the incremental potential Π with the ``|r|²`` search and its
-watchdog as fallback, and the same convergence test and failure reasons. One pass over the
-nodes evaluates π, σ and σ' together (the energy's transcendental functions once per point)
-and runs the forward elimination of the tridiagonal solve; the direction is then the back
-substitution. Every floating-point operation and its order are those of the previous,
+watchdog as fallback, and the same convergence test and failure reasons. The residual pass
+evaluates π, σ and σ' together (the energy's transcendental functions once per point) and
+runs the forward elimination of the tridiagonal solve beside its sums; the direction is then
+the back substitution. Every floating-point operation and its order are those of the earlier
 unfused kernel (bit-identical iterates; ``tests/unit/test_column_kernels.py`` checks the solve
-against dgtsv to the last bit). The work arrays are allocated once per march call
-(``NWORK`` rows), not per Newton solve. Imported only by :mod:`.compiled` and
-:mod:`._march_kernel`.
+against dgtsv to the last bit): what remains per iteration is mostly the two dependency chains
+of the elimination and the back substitution (a division per node each). The work arrays are
+allocated once per march call (``NWORK`` rows), not per Newton solve. Imported only by
+:mod:`.compiled` and :mod:`._march_kernel`.
 """
 
 from __future__ import annotations
