@@ -1,5 +1,6 @@
 """Compiled per-step work of the column around the Newton solve (numba): the spinodal step
-limit, the energy-budget update, the history row's diagnostics and Milne's error estimate.
+limit, the step's setup (history point, tolerance, predictor), the energy-budget update, the
+history row's diagnostics and Milne's error estimate.
 
 Twins of :meth:`.model.ColumnModel.max_step`, ``_advance``, ``diagnostics`` and
 :func:`phasefront.stepping.time_error.step_error`, in one pass over the nodes each, so the
@@ -17,7 +18,8 @@ import numpy as np
 
 from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
 
-__all__ = ["spinodal_limit", "advance", "diagnostics", "milne"]
+__all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "step_setup", "advance",
+           "diagnostics", "diagnostics_from", "milne"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -113,19 +115,40 @@ def _smallest_eigenvalue(diag: Any, off: Any, lo: float, hi: float) -> float:
 
 
 @numba.njit(**_NJ)
+def spinodal_offdiagonal(m: Any, kappa: float, h: float) -> Any:
+    """Off-diagonal ``−(κ/h)/√(m_i m_{i+1})`` of the scaled Hessian of
+    :func:`spinodal_limit` (constant over a run)."""
+    n = m.shape[0]
+    off = np.empty(max(n - 1, 1))
+    for i in range(n - 1):
+        off[i] = (-kappa / h) / math.sqrt(m[i] * m[i + 1])
+    return off
+
+
+@numba.njit(**_NJ)
 def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float, dt: float,
                    f: float, kinds: Any, params: Any, factors: Any, knots: Any,
                    coefs: Any) -> float:
     """:meth:`.model.ColumnModel.max_step`: ``inf`` unless the incremental Hessian
     ``diag(m (φ'' + η/Δt*)) + κK`` loses definiteness within the proposed ``dt``; then
     ``0.8 η f/(−μ)``, ``μ`` the smallest eigenvalue of ``M^{-1/2}(diag(m φ'') + κK)M^{-1/2}``
-    (bisection with Sturm counts to full precision). ``f = 1.5`` for BDF2, 1 for Euler. The
-    Sturm count at ``σ = −0.8 η f/dt`` decides first whether the limit binds (``μ < σ``)."""
+    (bisection with Sturm counts to full precision). ``f = 1.5`` for BDF2, 1 for Euler.
+    :func:`spinodal_from` with ``φ''`` evaluated here."""
     n = lam.shape[0]
     e0 = np.empty(n)
     e1 = np.empty(n)
     d2 = np.empty(n)
     energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, d2)
+    return spinodal_from(d2, m, kd, eta, dt, f, spinodal_offdiagonal(m, kappa, h))
+
+
+@numba.njit(**_NJ)
+def spinodal_from(d2: Any, m: Any, kd: Any, eta: float, dt: float, f: float,
+                  off: Any) -> float:
+    """:func:`spinodal_limit` from ``φ''`` at the nodes (``d2``, at least ``N`` long) and the
+    off-diagonal of :func:`spinodal_offdiagonal`. The Sturm count at ``σ = −0.8 η f/dt``
+    decides first whether the limit binds (``μ < σ``)."""
+    n = m.shape[0]
     d2_min = np.inf
     for i in range(n):
         d2_min = min(d2_min, d2[i])
@@ -134,11 +157,8 @@ def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float
     if eta / (dt / f) > -d2_min / 0.8:
         return np.inf
     diag = np.empty(n)
-    off = np.empty(max(n - 1, 1))
     for i in range(n):
         diag[i] = (m[i] * d2[i] + kd[i]) / m[i]
-    for i in range(n - 1):
-        off[i] = (-kappa / h) / math.sqrt(m[i] * m[i + 1])
     sigma = -0.8 * eta * f / dt
     if _count_below(diag, off, sigma) == 0:
         return np.inf  # μ ≥ σ: the limit is at least dt, it does not bind
@@ -154,6 +174,67 @@ def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float
     if mu >= 0.0:
         return np.inf
     return 0.8 * eta / (-mu) * f
+
+
+@numba.njit(**_NJ, inline="always")
+def _ramp(x: float) -> float:
+    zc = min(max(x, 0.0), 1.0)
+    return zc * zc * (3.0 - 2.0 * zc)
+
+
+@numba.njit(**_NJ)
+def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
+               disp: bool, cval: float, d_n: float, window: bool, lam_H: float, lam_L: float,
+               h: float, kappa: float, eta: float, p_scale: float, ntol: float, lo: float,
+               hi: float, L: float, two: float) -> tuple[Any, float, float, Any, bool, Any]:
+    """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
+    computes it: the history point ``(λ*, Δt*)`` (BDF2 with ω = Δt/Δt_n, backward Euler on the
+    first step), the Newton tolerance with its round-off floor, the predictor (uniform
+    compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
+    it leaves the domain) and whether it moved, and the resistance's lower bound ``−χ(λ_n)``.
+    ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
+    ``x ** 2`` does; a literal 2 compiles to ``x * x``, which differs from it by an ulp now and
+    then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
+    n = lam_n.shape[0]
+    lam_star = np.empty(n)
+    if bdf2 and dt_n > 0.0 and has_prev:
+        om = dt / dt_n
+        a = (1 + om) ** two / (1 + 2 * om)
+        b = om * om / (1 + 2 * om)
+        dt_eff = dt * (1 + om) / (1 + 2 * om)
+        for i in range(n):
+            lam_star[i] = a * lam_n[i] - b * lam_prev[i]
+    else:
+        dt_eff = dt
+        for i in range(n):
+            lam_star[i] = lam_n[i]
+    floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
+    tol = max(ntol, floor / p_scale)
+    guess = np.empty(n)
+    moved = False
+    for i in range(n):
+        guess[i] = lam_n[i]
+    if disp:
+        for i in range(n):
+            guess[i] = lam_n[i] - (cval - d_n) / L
+        moved = True
+    if dt_n > 0 and has_prev:
+        for i in range(n):
+            guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
+        moved = True
+    if moved:
+        for i in range(n):
+            if not (guess[i] > lo and guess[i] < hi):
+                moved = False
+                for j in range(n):
+                    guess[j] = lam_n[j]
+                break
+    lower = np.zeros(n)
+    if window:
+        wd = 0.1 * (lam_L - lam_H)
+        for i in range(n):
+            lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
+    return lam_star, dt_eff, tol, guess, moved, lower
 
 
 @numba.njit(**_NJ)
@@ -202,12 +283,21 @@ def diagnostics(lam: Any, X: Any, m: Any, h: float, level: float, has_mx: bool, 
                 shift: Any, has_shift: bool, kinds: Any, params: Any, factors: Any, knots: Any,
                 coefs: Any, out: Any) -> None:
     """The column's history diagnostics in one pass (``ColumnModel.diagnostics``):
-    ``out = [X_f, H domains, x_f, H length, stored energy, ∫λ dX, min λ, max λ]``."""
+    ``out = [X_f, H domains, x_f, H length, stored energy, ∫λ dX, min λ, max λ]``;
+    :func:`diagnostics_from` with ``φ`` evaluated here."""
     n = lam.shape[0]
     e0 = np.empty(n)
     e1 = np.empty(n)
     e2 = np.empty(n)
     energy_arrays(lam, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    diagnostics_from(lam, e0, X, m, h, level, has_mx, kappa, shift, has_shift, out)
+
+
+@numba.njit(**_NJ)
+def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, has_mx: bool,
+                     kappa: float, shift: Any, has_shift: bool, out: Any) -> None:
+    """:func:`diagnostics` from ``φ`` at the nodes (``e0``, at least ``N`` long)."""
+    n = lam.shape[0]
     stored = 0.0
     grad = 0.0
     integral = 0.0
