@@ -86,8 +86,8 @@ seed = 1
 # The demo's one departure from scenes/paper_cell.toml besides the mesh: the time error in the
 # area-weighted rms over the quadrature points, not the max (a point nucleating no longer sets
 # the step). Measured at this 60 x 60 mesh against the same run at rtol/10 (README, "The demo"):
-# ram pressure within 1.1 % (max) / 0.01 % (median), front depth within 0.16 mm, against 1.8 %,
-# 0.01 % and 0.13 mm with the max norm, in 32 % fewer step attempts. At 40 x 40 the rms norm
+# ram pressure within 1.1 % (max) / 0.01 % (median), front depth within 0.20 mm, against 1.7 %,
+# 0.01 % and 0.16 mm with the max norm, in 31 % fewer step attempts. At 40 x 40 the rms norm
 # is looser (front 2.4 mm against 0.65 mm), so the shipped scene keeps the max norm.
 error_norm = "rms"
 
