@@ -62,6 +62,11 @@ def test_sparse_lu_and_factory() -> None:
     assert np.allclose(A @ lu.solve(b), b, atol=1e-10)
     assert isinstance(make_solver("splu"), SparseLU)
     assert make_solver("splu:MMD_AT_PLUS_A").name == "splu/MMD_AT_PLUS_A"
-    assert isinstance(make_solver("auto", ndof=100), SparseLU)  # small: no PARDISO overhead
+    try:
+        import pypardiso  # noqa: F401
+        auto = Pardiso
+    except (ImportError, OSError):
+        auto = SparseLU
+    assert isinstance(make_solver("auto"), auto)  # PARDISO at every size when installed
     with pytest.raises(ValueError, match="unknown linear solver"):
         make_solver("cholmod")

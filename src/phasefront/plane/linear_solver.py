@@ -90,11 +90,15 @@ class Pardiso:
     Called directly through ``ctypes`` with every control parameter set explicitly
     (``iparm[0] = 1``) rather than MKL's defaults: zero-based CSR indices (``iparm[34] = 1``,
     so the pattern is passed as is, without a 1-based copy per call), nested dissection
-    (METIS), and iterative refinement *only when pivots were perturbed* (``iparm[7] = 0``;
-    MKL's defaults refine twice after every solve, which doubled its cost here; Newton's
-    residual check makes those extra digits moot). General matrices keep the default
-    nonsymmetric scaling and weighted matching (``iparm[10] = iparm[12] = 1``) and pivot
-    perturbation 10⁻¹³; symmetric ones perturbation 10⁻⁸, no scaling.
+    (METIS), iterative refinement *only when pivots were perturbed* (``iparm[7] = 0``; MKL's
+    defaults refine twice after every solve, which tripled its cost here; Newton's residual
+    check makes those extra digits moot), pivot perturbation 10⁻¹³ (general) or 10⁻⁸
+    (symmetric), and **no scaling or weighted matching** (``iparm[10] = iparm[12] = 0``): MKL
+    computes both from the values of the matrix it analyses, so the factors of a matrix would
+    depend on which earlier matrix was analysed, and a resumed run (a fresh solver, analysing
+    the recorded factor inputs) would not repeat its steps bit for bit
+    (``tests/unit/test_plane_model.py``). Measured on the cell's tangents (40 × 40, 60 × 60):
+    the same factorisation time (within 3 %), residuals 1e-12 and no perturbed pivots either way.
 
     Parameters
     ----------
@@ -120,8 +124,8 @@ class Pardiso:
         iparm[1] = 2     # METIS nested dissection
         iparm[7] = 0     # iterative refinement only after perturbed pivots (then 2 steps)
         iparm[9] = 8 if symmetric else 13  # pivot perturbation 10^-iparm[9]
-        iparm[10] = 0 if symmetric else 1  # scaling
-        iparm[12] = 0 if symmetric else 1  # weighted matching
+        iparm[10] = 0    # no scaling and (below) no weighted matching: both are computed from the
+        iparm[12] = 0    # values at the analysis, so factors would depend on which matrix was analysed
         iparm[34] = 1    # zero-based indices
         self.iparm = iparm
         self.name = "pardiso/" + ("symmetric" if symmetric else "general")
@@ -196,19 +200,15 @@ class Pardiso:
             pass
 
 
-#: Below this many unknowns ``"auto"`` uses SuperLU: PARDISO's per-call overhead (threads,
-#: iterative refinement, index conversion, ~5 ms) dominates small systems.
-PARDISO_MIN_DOFS = 5000
+def make_solver(name: str = "auto", symmetric: bool = False) -> LinearSolver:
+    """``"auto"`` (PARDISO if ``pypardiso`` imports, else SuperLU/COLAMD), ``"pardiso"``,
+    ``"splu"`` or ``"splu:<ordering>"``. ``symmetric`` lets PARDISO use the symmetric
+    indefinite factorisation (the caller guarantees a symmetric tangent).
 
-
-def make_solver(name: str = "auto", symmetric: bool = False, ndof: int | None = None
-                ) -> LinearSolver:
-    """``"auto"`` (PARDISO if ``pypardiso`` imports and ``ndof ≥ PARDISO_MIN_DOFS``, else
-    SuperLU/COLAMD), ``"pardiso"``, ``"splu"`` or ``"splu:<ordering>"``. ``symmetric`` lets
-    PARDISO use the symmetric indefinite factorisation (the caller guarantees a symmetric
-    tangent)."""
-    if name == "auto" and ndof is not None and ndof < PARDISO_MIN_DOFS:
-        return SparseLU()
+    PARDISO is the faster at every size of the 2D tangents measured here (factorisation and two
+    solves, one MKL thread): 243 dofs 0.39 ms against SuperLU's 1.00 ms, 507 dofs 0.71 / 2.9 ms,
+    1323 dofs 2.3 / 9.9 ms, 5043 dofs 12.9 / 54 ms, so "auto" no longer sends systems below 5000
+    dofs to SuperLU, as it did when PARDISO was called through ``pypardiso``'s own wrapper."""
     if name in ("auto", "pardiso"):
         try:
             return Pardiso(symmetric)

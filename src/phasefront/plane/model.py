@@ -145,8 +145,7 @@ class PlaneModel:
                                    self.mu_wall, (lo, hi), self.assembly, self.profile,
                                    NORMAL_EPS * pressure_scale(energy))
         symmetric = self.c_plate == 0.0 and self.mu_wall == 0.0
-        self.solver: LinearSolver = make_solver(linear_solver, symmetric=symmetric,
-                                                ndof=self.ndof)
+        self.solver: LinearSolver = make_solver(linear_solver, symmetric=symmetric)
         w_mean = float(self.dofs.node_weight.mean())
         self.newton = NewtonSolver(self.dofs, self.assembler, self.solver, self.profile,
                                    self.p_scale * w_mean / self.mesh.h_vertical,
