@@ -43,3 +43,22 @@ def test_a_2d_run_logs_the_note_once(monkeypatch: pytest.MonkeyPatch,
         pf.run(scene, progress=False)
     notes = [r for r in caplog.records if "fast 2D path" in r.getMessage()]
     assert len(notes) == 1
+
+
+def test_idle_openmp_threads_sleep_unless_the_user_chose(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``quiet_thread_waits`` sets OMP_WAIT_POLICY=PASSIVE when unset and keeps a user's value;
+    importing phasefront does not touch it (no side effects at import)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    code = ("import os, phasefront; before = os.environ.get('OMP_WAIT_POLICY');"
+            " from phasefront.fastpath import quiet_thread_waits; quiet_thread_waits();"
+            " print(before, os.environ.get('OMP_WAIT_POLICY'))")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["None", "PASSIVE"]
+    out = subprocess.run([sys.executable, "-c", code], env={**env, "OMP_WAIT_POLICY": "ACTIVE"},
+                         capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["ACTIVE", "ACTIVE"]
