@@ -281,18 +281,25 @@ def _loop(model: Model, control_at: Callable[[float], Any], end_time: float, sto
         tic = _time.perf_counter()
         for tr in trackers:
             tr.on_step(ds, row)
-        if ds.output_index < outs.size and t_new >= outs[ds.output_index] * (1 - 1e-12):
-            for tr in trackers:
-                tr.on_output(ds, row)
-            ds.output_index += 1
-        # The step is complete (outputs written, output index advanced): a consistent point to
-        # checkpoint from.
-        for tr in trackers:
-            end = getattr(tr, "on_step_end", None)
-            if end is not None:
-                end(ds, row)
+        _finish_step(trackers, ds, row, ds.output_index < outs.size
+                     and t_new >= outs[ds.output_index] * (1 - 1e-12))
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
     return reason, row
+
+
+def _finish_step(trackers: Sequence[Tracker], ds: DriverState, row: dict[str, float],
+                 output: bool) -> None:
+    """The trackers' end of an accepted step: ``on_output`` when the step lands on an output
+    time (then the output index advances), then ``on_step_end`` — the step is complete, a
+    consistent point to checkpoint from."""
+    if output:
+        for tr in trackers:
+            tr.on_output(ds, row)
+        ds.output_index += 1
+    for tr in trackers:
+        end = getattr(tr, "on_step_end", None)
+        if end is not None:
+            end(ds, row)
 
 
 #: wall time (s) a marched chunk aims at: ``should_stop`` (Ctrl-C) is honoured within about it
@@ -346,14 +353,7 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
                 tr.on_step(ds, row)
         ds.step = step_end
         if rows:
-            if code == "output":
-                for tr in trackers:
-                    tr.on_output(ds, row)
-                ds.output_index += 1
-            for tr in trackers:
-                end = getattr(tr, "on_step_end", None)
-                if end is not None:
-                    end(ds, row)
+            _finish_step(trackers, ds, row, code == "output")
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
         if code == "failed":
             c = cuts[-1]
