@@ -54,7 +54,7 @@ def quiet_thread_waits() -> None:
     """Set ``OMP_WAIT_POLICY=PASSIVE`` for this process unless it is set (module docstring).
 
     Must run before numba's threading layer or MKL start their threads (the runtimes read it
-    once, when they initialise): :mod:`phasefront.plane.fused` and
-    :class:`phasefront.plane.linear_solver.Pardiso` call it before loading them.
+    once, when they initialise): ``phasefront.plane._fused_kernels`` calls it when it
+    is first imported and :class:`phasefront.plane.linear_solver.Pardiso` before loading MKL.
     """
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")

@@ -5,8 +5,12 @@ from __future__ import annotations
 
 from typing import Any
 
-import numba
-import numpy as np
+from ..fastpath import quiet_thread_waits
+
+quiet_thread_waits()  # once, before numba's OpenMP threads start (phasefront.fastpath)
+
+import numba  # noqa: E402
+import numpy as np  # noqa: E402
 
 __all__ = ["bt_dot", "bt_col", "bt_row", "element", "kernel", "deform"]
 

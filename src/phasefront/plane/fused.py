@@ -45,9 +45,6 @@ def available() -> bool:
 
 
 def _kernels() -> Any:
-    from ..fastpath import quiet_thread_waits
-
-    quiet_thread_waits()  # before numba's OpenMP threads start (phasefront.fastpath)
     from . import _fused_kernels as kern  # numba loads here, not at import
 
     return kern.kernel, kern.deform, kern.numba.get_num_threads()
