@@ -12,7 +12,11 @@ Parts (``--parts``, default all):
     has nucleated (the L region ahead of it then re-expands and the friction reverses; with
     the transforming RingBuckling energy the peer's ram pressure is 30 % off). Error: the ram
     pressure against the ram displacement, median relative difference from a fine phasefront
-    run (3200 elements, rtol 1e-6, Δt ≤ t_end/4000) over d ≥ 10 % of the stroke; the peer converges to the same
+    run (3200 elements, rtol 1e-6, Δt ≤ t_end/4000) over d ≥ 10 % of the stroke, at each
+    solver's own output samples (phasefront: every accepted step; the peer: 401 dense-output
+    times) — the error of what each computed; the same on the reference's samples with the
+    output linearly interpolated is printed too (it adds the interpolation error of sparse
+    output: 28 rows against 401). The peer converges to the same
     curve (its finest runs' error is the reference's distance from it). Speed-up at equal or
     better error as in ``bench_column``, on wall and on CPU time (``time.process_time``; both
     solvers are single-threaded in this process, so on a shared machine CPU time is the fair
@@ -55,9 +59,21 @@ from benchmarks.peers.mol_friction import FrictionProblem, solve_mol_friction  #
 
 
 def _series(d: np.ndarray, p: np.ndarray, ref: dict[str, np.ndarray]) -> float:
-    """Median relative ram-pressure error against the reference on its window samples."""
-    dd = ref["d"]
-    got = np.interp(dd, d, p)
+    """Median relative ram-pressure error *at the solver's own samples* ``(d, p)`` with
+    ``d ≥ 10 %`` of the stroke: the error of the values the solver computed, against the dense
+    reference (≥ 4000 samples) interpolated there — the usual work–precision measure."""
+    sel = d >= ref["d"][0]
+    want = np.interp(d[sel], ref["d"], ref["p"])
+    return float(np.median(np.abs(p[sel] - want) / want))
+
+
+def _series_interp(d: np.ndarray, p: np.ndarray, ref: dict[str, np.ndarray]) -> float:
+    """The same error on the *reference's* samples, the solver's output linearly
+    interpolated there: it adds the interpolation error of sparse output (phasefront's
+    history is one row per accepted step, 28 rows at rtol 1e-4 here, where its own-sample
+    error is 2e-5 and the interpolated one 1.5e-3; the peer's dense output has 401 rows).
+    Printed next to :func:`_series`, not used for the ratios."""
+    got = np.interp(ref["d"], d, p)
     return float(np.median(np.abs(got - ref["p"]) / ref["p"]))
 
 
@@ -98,14 +114,12 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
           f"p_bottom/p_ram at the end {h['bottom_pressure'][-1] / h['ram_pressure'][-1]:.4f}")
     c = wall_friction_coefficient(sc_ref)
     prob = FrictionProblem(RingTangent(), 0.1, 10.0, 0.0, 1e-3, c, STROKE / 1e-3, -np.inf)
-    # phasefront's error here is the time discretisation's (28 steps up to rtol 1e-4, whatever
-    # the mesh): loose rtol on coarse meshes for the peer's loose levels; for its tightest ones
-    # a step bound (n, rtol, t_end/k): at rtol ≤ 1e-8 the step controller collapses (400
-    # elements: 3000 steps, half of them rejected, t = 0.4 s of 25 s — also with newton_tol
-    # 1e-12), so the tight end is reached through dt_max
-    pf_plan = ([(25, 1e-2, None), (50, 1e-3, None), (100, 1e-4, None), (200, 1e-5, None),
-                (100, 1e-6, None), (400, 1e-6, None), (200, 1e-7, None), (800, 1e-7, None),
-                (400, 1e-6, 250), (400, 1e-6, 1000), (800, 1e-6, 1000)]
+    # phasefront's own-sample error here is the mesh's (28 steps up to rtol 1e-4, 3.5e-4 at 25
+    # elements, 2e-5 at 100): coarse meshes for the peer's loose levels, rtol and elements
+    # together below; (n, rtol, k) with k a step bound Δt ≤ t_end/k (None: none)
+    pf_plan = ([(8, 1e-2, None), (10, 1e-2, None), (15, 1e-2, None), (25, 1e-2, None),
+                (50, 1e-3, None), (100, 1e-4, None), (200, 1e-5, None), (400, 1e-6, None),
+                (800, 1e-6, None)]
                if not quick else [(100, 1e-3, None)])
     peer_plan = ([(25, 1e-3), (50, 1e-4), (100, 1e-5), (100, 1e-6), (200, 1e-6), (200, 1e-7),
                   (400, 1e-7), (800, 1e-8)] if not quick else [(100, 1e-5)])
@@ -119,13 +133,16 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
                 res = pf.run(sc, progress=False)
                 times.append(time.perf_counter() - t0)
                 cpu.append(time.process_time() - c0)
-        err = _series(res.history["ram_displacement"], res.history["ram_pressure"], ref)
+        hd, hp = res.history["ram_displacement"], res.history["ram_pressure"]
+        err, err_i = _series(hd, hp, ref), _series_interp(hd, hp, ref)
         rows.append({"solver": "phasefront", "n": n, "rtol": rt, "dt_max_k": k, "runtime":
                      float(np.median(times)), "cpu": float(np.median(cpu)), "err": err,
+                     "err_interp": err_i,
                      "steps": res.stats["accepted"], "newton": res.stats["newton_iterations"],
                      "profile": res.profile})
         print(f"   phasefront n={n:5d} rtol={rt:.0e}{f' Δt ≤ t_end/{k}' if k else ''}  runtime {rows[-1]['runtime']:7.3f} s"
-              f" (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error (median) {err:.2e}  steps "
+              f" (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error (median) {err:.2e} (interpolated "
+              f"{err_i:.2e})  steps "
               f"{res.stats['accepted']}  Newton {res.stats['newton_iterations']}", flush=True)
     for cells, rt in peer_plan:
         times, cpu = [], []
@@ -138,12 +155,13 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
             if out["runtime"] > 8.0:
                 break
         err = _series(out["ram_displacement"], out["ram_pressure"], ref)
+        err_i = _series_interp(out["ram_displacement"], out["ram_pressure"], ref)
         rows.append({"solver": "mol_friction", "n": cells, "rtol": rt,
                      "runtime": float(np.median(times)), "cpu": float(np.median(cpu)),
-                     "err": err, "nfev": out["nfev"]})
+                     "err": err, "err_interp": err_i, "nfev": out["nfev"]})
         print(f"   mol_friction cells={cells:5d} rtol={rt:.0e}  runtime "
               f"{rows[-1]['runtime']:7.3f} s (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error "
-              f"(median) {err:.2e}  rhs {out['nfev']}", flush=True)
+              f"(median) {err:.2e} (interpolated {err_i:.2e})  rhs {out['nfev']}", flush=True)
     best = best_peer_ratio(rows, "err")
     # the same on CPU time (both solvers are single-threaded, in this process): on a shared
     # machine the wall times carry the other processes' load
