@@ -40,6 +40,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .budget import STRESS_KEYS
+
 __all__ = ["graded_rows", "FrontMesh", "interp_matrix", "overlap_matrix"]
 
 FloatArray = NDArray[np.float64]
@@ -239,6 +241,13 @@ class FrontMesh:
             new["J_prev"] = older["J"] if older is not None else jprev
         if jprev2 is not None:
             new["J_prev2"] = jprev2
+        # the budget's dissipative stresses (:mod:`.budget`): quadrature fields remapped, the
+        # others dropped (the next step takes its end value for both ends)
+        for key in STRESS_KEYS:
+            if key in st and np.ndim(st[key]) == 2:
+                new[key] = self._remap_quad(st[key], R)
+            else:
+                new.pop(key, None)
         e_after = md.report.stored_energy(new)
         new["remap_energy"] = float(st.get("remap_energy", 0.0)) + (e_after - e_before)
         if older is not None:

@@ -33,7 +33,8 @@ __all__ = ["Assembler", "AssemblyResult"]
 FloatArray = NDArray[np.float64]
 
 #: ``(r, data, aux)``: residual (ndof), CSR tangent data (empty without tangent), and extras
-#: (``"J"`` at the quadrature points; ``"plate_power"``, ``"wall_power"`` when active).
+#: (``"J"`` at the quadrature points; ``"plate_power"``, ``"wall_power"`` and the wall nodes'
+#: ``"wall_force"`` when active).
 AssemblyResult = tuple[FloatArray, FloatArray, dict[str, Any]]
 
 
@@ -203,8 +204,8 @@ class Assembler:
         if p_ram is not None:
             r[dofs.n + dofs.ram_nodes] += p_ram * dofs.ram_weights
         if self.mu_wall > 0 and len(dofs.wall_nodes):
-            aux["wall_power"] = wall_friction(r, data, dofs, self.mu_wall, u, u_n, u_old, dt,
-                                              eps_v, tangent, self.eps_n)
+            aux["wall_power"], aux["wall_force"] = wall_friction(
+                r, data, dofs, self.mu_wall, u, u_n, u_old, dt, eps_v, tangent, self.eps_n)
         self.profile.assembly += time.perf_counter() - t0
         self.profile.assemblies += 1
         return r, data, aux

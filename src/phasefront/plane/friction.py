@@ -30,7 +30,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["sgn", "dsgn", "vector_sgn", "pos", "plate_friction", "wall_friction", "NORMAL_EPS"]
+__all__ = ["sgn", "dsgn", "vector_sgn", "pos", "plate_friction", "plate_traction", "wall_friction",
+           "NORMAL_EPS"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -89,8 +90,7 @@ def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n
     wbar = w / w.sum(1, keepdims=True)  # (ne, nq): the element mean's weights
     vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[cells]) / dt
     g, dg = vector_sgn(vq, eps)
-    tau_q = -(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3])
-    tau, dpos = pos((wbar * tau_q).sum(1), eps_n)  # (ne,)
+    tau, dpos = pos(_mean_axial_stress(wbar, F, P), eps_n)  # (ne,)
     coef = w * cp * tau[:, None]
     r_u[:, :nn] += (coef * g[..., 0]) @ geo.N
     r_u[:, nn:] += (coef * g[..., 1]) @ geo.N
@@ -118,13 +118,32 @@ def plate_friction(geo: Any, Bt: FloatArray, cells: IntArray, u: FloatArray, u_n
     return power
 
 
+def _mean_axial_stress(wbar: FloatArray, F: FloatArray, P: FloatArray) -> FloatArray:
+    """``τ̄_e = Σ_q w̄_q τ_q``, ``τ = −(P Fᵀ)_yy`` (Pa, per element)."""
+    return (wbar * -(P[..., 2] * F[..., 2] + P[..., 3] * F[..., 3])).sum(1)
+
+
+def plate_traction(geo: Any, cells: IntArray, u: FloatArray, u_n: FloatArray, dt: float,
+                   eps: float, cp: float, F: FloatArray, P: FloatArray, eps_n: float
+                   ) -> FloatArray:
+    """The plates' force per reference area ``c_p ⟨τ̄_e⟩ sgn_ε(u̇)`` at the quadrature points
+    ``(ne, nq, 2)`` (Pa; it opposes the slip, the residual carries ``+Σ_q w t·N``), arguments
+    as :func:`plate_friction`; :mod:`.budget` takes it at both ends of a step."""
+    wbar = geo.w / geo.w.sum(1, keepdims=True)
+    vq = np.einsum("qa,eac->eqc", geo.N, (u - u_n)[cells]) / dt
+    g, _ = vector_sgn(vq, eps)
+    tau, _ = pos(_mean_axial_stress(wbar, F, P), eps_n)
+    return cp * tau[:, None, None] * g
+
+
 def wall_friction(r: FloatArray, data: FloatArray, dofs: Any, mu: float, u: FloatArray,
                   u_n: FloatArray, u_old: FloatArray | None, dt: float, eps: float,
-                  tangent: bool, eps_n: float) -> float:
+                  tangent: bool, eps_n: float) -> tuple[float, FloatArray]:
     """Add the side/die-wall Coulomb forces ``−μ_w ⟨N_i⟩ sgn_ε(u̇_y,i)`` to the global residual
     ``r`` and, with ``tangent``, their linearisation to the CSR ``data``, in place (``dofs`` a
     :class:`phasefront.plane.dofs.DofMap`; ``eps_n`` the regularisation of the compressive part
-    in Pa); returns their power (W per unit thickness)."""
+    in Pa); returns their power (W per unit thickness) and the forces ``μ_w ⟨N_i⟩ sgn_ε`` of the
+    wall nodes (as the residual carries them, N per unit thickness)."""
     n = dofs.n
     wn, nx = dofs.wall_nodes, dofs.wall_nx
     a = np.maximum(dofs.wall_weights, 1e-300)
@@ -132,11 +151,12 @@ def wall_friction(r: FloatArray, data: FloatArray, dofs: Any, mu: float, u: Floa
     N = a * sn
     vy = (u[wn, 1] - u_n[wn, 1]) / dt
     gy = sgn(vy, eps)
-    r[n + wn] += mu * N * gy
+    force = mu * N * gy
+    r[n + wn] += force
     vy_true = vy if u_old is None else (u[wn, 1] - u_old[wn, 1]) / dt
-    power = float((mu * N * gy * vy_true).sum())
+    power = float((force * vy_true).sum())
     if tangent:
         coeff = mu * gy * dpos * (-nx)
         data[dofs.wall_seg_y] += coeff[dofs.wall_seg_owner] * data[dofs.wall_seg_x]
         data[dofs.diag[n + wn]] += mu * N * dsgn(vy, eps) / dt
-    return power
+    return power, force

@@ -49,6 +49,7 @@ from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from . import fused
 from .assembly import Assembler, AssemblyResult
+from .budget import initial_stresses, step_budget
 from .dofs import DofMap, build_mesh
 from .failure import describe_failure
 from .forms import Material2D
@@ -318,6 +319,7 @@ class PlaneModel:
         if self.front_mesh is not None:
             state["mesh_y"] = self.front_mesh.rows
             state["remap_energy"] = 0.0
+        state.update(initial_stresses(self, state))
         state["stored_energy0"] = self.report.stored_energy(state)
         return state
 
@@ -439,25 +441,26 @@ class PlaneModel:
                    J_star: FloatArray | None = None, dt_eff: float | None = None,
                    lower: FloatArray | float = 0.0) -> State:
         """The accepted state: fields, rates, pressures, the resistance slider and friction
-        anchors, and the energy-budget integrals (per unit reference cross-section, J/m²)."""
-        geo, dofs = self.geo, self.dofs
+        anchors, and the energy-budget integrals (per unit reference cross-section, J/m²; the
+        dissipations by :func:`.budget.step_budget`, the trapezoid rule of the ram work)."""
+        dofs = self.dofs
         J = aux["J"]
         J_n = old["J"]
         J_star = J_n if J_star is None else J_star
         dt_eff = dt if dt_eff is None else dt_eff
         d = float(control.value) if kind == "displacement" else dofs.ram_displacement(u)
         p_top, p_bot = dofs.pressures(r, float(control.value) if kind == "pressure" else None)
-        dJ = J - J_n
-        visc = float((geo.w * self.mat.viscosity * (J - J_star) / dt_eff * dJ).sum()) / dofs.area
-        fric = 0.0
         extra: dict[str, Any] = {}
+        g = None
         if self.mat.p_f > 0 and old.get("J_s") is not None:
             wres = self.mat.resistance_stretch
             from ..column.local import clip_between
 
             g = clip_between((old["J_s"] - J) / wres, lower)[1]  # the step's window
-            fric = float((geo.w * self.mat.p_f * g * (-dJ)).sum()) / dofs.area
             extra["J_s"] = J + wres * g
+        diss, stresses = step_budget(self, old, u, theta, J, aux, dt, J_star, dt_eff, g, lower)
+        extra.update(stresses)
+        visc, fric, plate, wall = (diss[k] for k in ("viscous", "resistance", "plate", "wall"))
         if "J_prev" in old:
             extra["J_prev2"] = old["J_prev"]
         if "mesh_y" in old:  # front-following rows (:mod:`.adapt`)
@@ -468,8 +471,6 @@ class PlaneModel:
             cap = 30.0 * self.slip
             scale = np.where(norm > cap, cap / np.maximum(norm, 1e-300), 1.0)
             extra["u_w"] = u - w_slip * scale[:, None]
-        plate = float(aux.get("plate_power", 0.0)) * dt / dofs.area
-        wall = float(aux.get("wall_power", 0.0)) * dt / dofs.area
         work = 0.5 * (p_top + old["ram_pressure"]) * (d - old["d"])
         return {"t": float(t), "dt": float(dt), "u": u, "theta": theta, "J": J, "J_prev": J_n,
                 "u_rate": (u - old["u"]) / dt, "theta_rate": (theta - old["theta"]) / dt,

@@ -1,0 +1,97 @@
+"""Energy-budget increments of one accepted 2D step (per unit reference cross-section, J/m²).
+
+The ram work is the trapezoid ``½(p_n + p_{n+1}) Δd``; every dissipation takes the same rule
+on its force, ``½(σ_n + σ_{n+1})·Δ``, with the dissipative stresses of both ends of the step:
+viscous ``σ_v = η (J − J*)/Δt*`` (BDF2's rate), resistance ``σ_r = −p_f g`` (Pa, at the
+quadrature points, times ``ΔJ``), side/die-wall forces ``f_w`` (N per unit thickness, times
+``Δu_y`` of the wall nodes) and plate tractions ``t_p`` (Pa, at the quadrature points, times
+``N Δu``). It is the rule of the discrete virtual-work identity: step ``n``'s and step
+``n+1``'s equilibria against ``Δu_{n+1}`` sum to
+``½(p_n + p_{n+1}) Δd = ½(∇E_n + ∇E_{n+1})·Δu + ½(D_n + D_{n+1})·Δu``, so the budget's residual
+is the stored energy's trapezoid error, ``O(Δu³)`` per step — second order in Δt, with BDF2.
+End-of-step dissipations against the trapezoidal work left ``−½ Σ Δσ·Δ`` (first order): 2.4 %
+of the work on the stress matrix's "unload to tension early" case (the resistance's window
+switching points off in a step, its slider's reversal over a few steps), 1e-5 with this rule.
+
+The stresses are kept in the state (``viscous_stress``, ``resistance_stress``, ``wall_force``,
+``plate_traction``); a state without them (the first step, a remapped mesh's quadrature, an
+older checkpoint) takes the end-of-step value for both ends, the rectangle rule.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .forms import point_response
+from .friction import plate_traction
+
+__all__ = ["step_budget", "initial_stresses", "STRESS_KEYS"]
+
+FloatArray = NDArray[np.float64]
+
+#: State keys of the dissipative stresses at the end of a step (quadrature or wall-node arrays).
+STRESS_KEYS = ("viscous_stress", "resistance_stress", "wall_force", "plate_traction")
+
+
+def _trapezoid(new: FloatArray, old: Any) -> FloatArray:
+    """``½(σ_n + σ_{n+1})``; ``σ_{n+1}`` when the previous value is missing or stale."""
+    if old is None or np.shape(old) != np.shape(new):
+        return new
+    return 0.5 * (new + np.asarray(old))
+
+
+def initial_stresses(model: Any, state: dict[str, Any]) -> dict[str, FloatArray]:
+    """The dissipative stresses of an initial state at rest: zero, except a mobilised
+    resistance (the Maxwell start's slider, ``J_s = J + w``)."""
+    J = state["J"]
+    out: dict[str, FloatArray] = {"viscous_stress": np.zeros_like(J)}
+    if model.mat.p_f > 0 and state.get("J_s") is not None:
+        from ..column.local import clip_between
+
+        g = clip_between((state["J_s"] - J) / model.mat.resistance_stretch, 0.0)[1]
+        out["resistance_stress"] = -model.mat.p_f * g
+    if model.mu_wall > 0 and len(model.dofs.wall_nodes):
+        out["wall_force"] = np.zeros(len(model.dofs.wall_nodes))
+    if model.c_plate > 0:
+        out["plate_traction"] = np.zeros(J.shape + (2,))
+    return out
+
+
+def step_budget(model: Any, old: dict[str, Any], u: FloatArray, theta: FloatArray,
+                J: FloatArray, aux: dict[str, Any], dt: float, J_star: FloatArray,
+                dt_eff: float, g: FloatArray | None, lower: FloatArray | float
+                ) -> tuple[dict[str, float], dict[str, FloatArray]]:
+    """``({"viscous", "resistance", "wall", "plate"}, stresses)``: the step's dissipations
+    (J/m², module docstring) and the end-of-step stresses to keep in the new state.
+    ``g`` is the resistance's mobilisation at the end of the step (``None``: no resistance)."""
+    geo, dofs, mat = model.geo, model.dofs, model.mat
+    area = dofs.area
+    dJ = J - old["J"]
+    sig: dict[str, FloatArray] = {"viscous_stress": mat.viscosity * (J - J_star) / dt_eff}
+    out = {"viscous": float((geo.w * _trapezoid(sig["viscous_stress"], old.get("viscous_stress"))
+                             * dJ).sum()) / area, "resistance": 0.0, "wall": 0.0, "plate": 0.0}
+    if g is not None:
+        sig["resistance_stress"] = -mat.p_f * g
+        out["resistance"] = float((geo.w * _trapezoid(sig["resistance_stress"],
+                                                      old.get("resistance_stress")) * dJ
+                                   ).sum()) / area
+    du = u - old["u"]
+    if "wall_force" in aux:
+        sig["wall_force"] = aux["wall_force"]
+        f = _trapezoid(aux["wall_force"], old.get("wall_force"))
+        out["wall"] = float((f * du[dofs.wall_nodes, 1]).sum()) / area
+    if model.c_plate > 0:
+        Fq = geo.deformation_gradient(dofs.element_u(u))
+        tq = np.einsum("qa,ea->eq", geo.N, theta[dofs.mesh.cells])
+        resp = point_response(mat, Fq, tq, J_star, dt_eff, model.xi_shift, want_tangent=False,
+                              J_s=old.get("J_s"), lower=lower, want_energy=False)
+        t_p = plate_traction(geo, dofs.mesh.cells, u, old.get("u_w", old["u"]), dt,
+                             model.slip / dt, model.c_plate, Fq, resp.P, model.assembler.eps_n)
+        sig["plate_traction"] = t_p
+        t = _trapezoid(t_p, old.get("plate_traction"))
+        duq = np.einsum("qa,eac->eqc", geo.N, du[dofs.mesh.cells])
+        out["plate"] = float((geo.w[..., None] * t * duq).sum()) / area
+    return out, sig
