@@ -12,6 +12,9 @@ for rtol 2e-3 → 2e-4), so this is the resolution the warning asks for, not the
 
 from __future__ import annotations
 
+import warnings
+
+import numpy as np
 import pytest
 
 import phasefront as pf
@@ -42,3 +45,34 @@ def test_energy_budget_closes(kind: str, walls: dict, tol: float) -> None:
     if walls:
         assert h["wall_dissipation"][-1] > 0.05 * work  # friction takes a real share
     assert abs(h["energy_residual"][-1]) <= tol * work, h["energy_residual"][-1] / work
+
+
+#: load 3 mm, then pull the ram back to 0.5 mm beyond its start (the stress matrix's
+#: "unload to tension early" case, benchmarks/bench_stress_plane.py, on a 6 × 6 cell)
+UNLOAD = [[0.0, 0.0], [3.0, 0.003], [5.0, -0.0005]]
+
+
+@pytest.mark.parametrize("walls", [{"friction": 0.0},
+                                   {"friction": 0.2, "plate_friction": 0.05}])
+def test_energy_budget_closes_through_an_unloading_into_tension(walls: dict) -> None:
+    """The resistance reverses over a few steps at the reversal and its window switches points
+    off in a step in tension: the dissipations by the ram work's trapezoid rule on their forces
+    (:mod:`phasefront.plane.budget`) close the budget to the stored energy's trapezoid error,
+    9e-6 / 2e-6 of the work (end-of-step dissipations: 2.2e-2 / 8.2e-3)."""
+    scene = pf.Scene.from_dict({
+        "geometry": {"kind": "cell", "height": 0.05, "width": 0.05, "thickness": 0.002,
+                     "elements": 6, "lateral_elements": 6},
+        "material": {"viscosity": 200.0, "capillarity": 0.4, "shear_modulus": 1e3},
+        "walls": walls, "heterogeneity": {"amplitude": 20.0}, "ram": {"history": UNLOAD}})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # under-resolved interface (h ≈ δ/2)
+        r = pf.run(scene, progress=False)
+    assert r.completed, r.stop_reason
+    h = r.history
+    work = float(np.max(np.abs(h["ram_work"])))
+    assert h["resistance_dissipation"][-1] > 0.5 * work  # the resistance takes most of it
+    if walls.get("friction"):
+        assert h["wall_dissipation"][-1] > 0.05 * work
+    assert np.min(h["ram_pressure"]) < 0  # into tension
+    assert np.max(np.abs(h["energy_residual"])) <= 1e-4 * work, (
+        np.max(np.abs(h["energy_residual"])) / work)

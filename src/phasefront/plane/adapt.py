@@ -241,13 +241,8 @@ class FrontMesh:
             new["J_prev"] = older["J"] if older is not None else jprev
         if jprev2 is not None:
             new["J_prev2"] = jprev2
-        # the budget's dissipative stresses (:mod:`.budget`): quadrature fields remapped, the
-        # others dropped (the next step takes its end value for both ends)
-        for key in STRESS_KEYS:
-            if key in st and np.ndim(st[key]) == 2:
-                new[key] = self._remap_quad(st[key], R)
-            else:
-                new.pop(key, None)
+        for key in STRESS_KEYS:  # not an equilibrium: the next step's budget by its end
+            new.pop(key, None)  # values (:mod:`.budget`)
         e_after = md.report.stored_energy(new)
         new["remap_energy"] = float(st.get("remap_energy", 0.0)) + (e_after - e_before)
         if older is not None:

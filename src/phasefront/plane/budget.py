@@ -13,9 +13,11 @@ End-of-step dissipations against the trapezoidal work left ``−½ Σ Δσ·Δ``
 of the work on the stress matrix's "unload to tension early" case (the resistance's window
 switching points off in a step, its slider's reversal over a few steps), 1e-5 with this rule.
 
-The stresses are kept in the state (``viscous_stress``, ``resistance_stress``, ``wall_force``,
-``plate_traction``); a state without them (the first step, a remapped mesh's quadrature, an
-older checkpoint) takes the end-of-step value for both ends, the rectangle rule.
+The identity needs step ``n`` to be an equilibrium. A state that is not a converged step — the
+initial state (a Maxwell start is not in equilibrium: its first step relaxes it), a remapped
+mesh (:mod:`.adapt`), an older checkpoint — carries no stresses (``STRESS_KEYS``); the step
+from it takes the end-of-step rule for the work and the dissipations alike,
+``p_{n+1} Δd = ∇E_{n+1}·Δu + D_{n+1}·Δu`` (exact for any start; residual ``∇E_{n+1}·Δu − ΔE``).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from numpy.typing import NDArray
 from .forms import point_response
 from .friction import plate_traction
 
-__all__ = ["step_budget", "initial_stresses", "STRESS_KEYS"]
+__all__ = ["step_budget", "STRESS_KEYS"]
 
 FloatArray = NDArray[np.float64]
 
@@ -36,52 +38,45 @@ FloatArray = NDArray[np.float64]
 STRESS_KEYS = ("viscous_stress", "resistance_stress", "wall_force", "plate_traction")
 
 
-def _trapezoid(new: FloatArray, old: Any) -> FloatArray:
-    """``½(σ_n + σ_{n+1})``; ``σ_{n+1}`` when the previous value is missing or stale."""
+def _mean(new: FloatArray, old: Any) -> FloatArray:
+    """``½(σ_n + σ_{n+1})``, or ``σ_{n+1}`` when step ``n`` carries none (module docstring)."""
     if old is None or np.shape(old) != np.shape(new):
         return new
     return 0.5 * (new + np.asarray(old))
 
 
-def initial_stresses(model: Any, state: dict[str, Any]) -> dict[str, FloatArray]:
-    """The dissipative stresses of an initial state at rest: zero, except a mobilised
-    resistance (the Maxwell start's slider, ``J_s = J + w``)."""
-    J = state["J"]
-    out: dict[str, FloatArray] = {"viscous_stress": np.zeros_like(J)}
-    if model.mat.p_f > 0 and state.get("J_s") is not None:
-        from ..column.local import clip_between
-
-        g = clip_between((state["J_s"] - J) / model.mat.resistance_stretch, 0.0)[1]
-        out["resistance_stress"] = -model.mat.p_f * g
-    if model.mu_wall > 0 and len(model.dofs.wall_nodes):
-        out["wall_force"] = np.zeros(len(model.dofs.wall_nodes))
-    if model.c_plate > 0:
-        out["plate_traction"] = np.zeros(J.shape + (2,))
-    return out
-
-
 def step_budget(model: Any, old: dict[str, Any], u: FloatArray, theta: FloatArray,
                 J: FloatArray, aux: dict[str, Any], dt: float, J_star: FloatArray,
-                dt_eff: float, g: FloatArray | None, lower: FloatArray | float
-                ) -> tuple[dict[str, float], dict[str, FloatArray]]:
-    """``({"viscous", "resistance", "wall", "plate"}, stresses)``: the step's dissipations
-    (J/m², module docstring) and the end-of-step stresses to keep in the new state.
-    ``g`` is the resistance's mobilisation at the end of the step (``None``: no resistance)."""
+                dt_eff: float, g: FloatArray | None, lower: FloatArray | float,
+                p_ram: float, d: float) -> tuple[dict[str, float], dict[str, FloatArray]]:
+    """``({"work", "viscous", "resistance", "wall", "plate"}, stresses)``: the step's ram work
+    and dissipations (J/m², module docstring) and the end-of-step stresses to keep in the new
+    state. ``g`` is the resistance's mobilisation at the end of the step (``None``: none),
+    ``p_ram`` (Pa) and ``d`` (m) the ram's pressure and displacement there."""
     geo, dofs, mat = model.geo, model.dofs, model.mat
     area = dofs.area
+    converged = STRESS_KEYS[0] in old  # step n is an equilibrium: the trapezoid rule
+    if not converged:
+        old = {k: v for k, v in old.items() if k not in STRESS_KEYS}
+
+    def _trapezoid(new: FloatArray, key: str) -> FloatArray:
+        return _mean(new, old.get(key))
+
+    p_mean = 0.5 * (p_ram + float(old["ram_pressure"])) if converged else p_ram
     dJ = J - old["J"]
     sig: dict[str, FloatArray] = {"viscous_stress": mat.viscosity * (J - J_star) / dt_eff}
-    out = {"viscous": float((geo.w * _trapezoid(sig["viscous_stress"], old.get("viscous_stress"))
+    out = {"work": p_mean * (d - float(old["d"])),
+           "viscous": float((geo.w * _trapezoid(sig["viscous_stress"], "viscous_stress")
                              * dJ).sum()) / area, "resistance": 0.0, "wall": 0.0, "plate": 0.0}
     if g is not None:
         sig["resistance_stress"] = -mat.p_f * g
         out["resistance"] = float((geo.w * _trapezoid(sig["resistance_stress"],
-                                                      old.get("resistance_stress")) * dJ
+                                                      "resistance_stress") * dJ
                                    ).sum()) / area
     du = u - old["u"]
     if "wall_force" in aux:
         sig["wall_force"] = aux["wall_force"]
-        f = _trapezoid(aux["wall_force"], old.get("wall_force"))
+        f = _trapezoid(aux["wall_force"], "wall_force")
         out["wall"] = float((f * du[dofs.wall_nodes, 1]).sum()) / area
     if model.c_plate > 0:
         Fq = geo.deformation_gradient(dofs.element_u(u))
@@ -91,7 +86,7 @@ def step_budget(model: Any, old: dict[str, Any], u: FloatArray, theta: FloatArra
         t_p = plate_traction(geo, dofs.mesh.cells, u, old.get("u_w", old["u"]), dt,
                              model.slip / dt, model.c_plate, Fq, resp.P, model.assembler.eps_n)
         sig["plate_traction"] = t_p
-        t = _trapezoid(t_p, old.get("plate_traction"))
+        t = _trapezoid(t_p, "plate_traction")
         duq = np.einsum("qa,eac->eqc", geo.N, du[dofs.mesh.cells])
         out["plate"] = float((geo.w[..., None] * t * duq).sum()) / area
     return out, sig

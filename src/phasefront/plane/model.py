@@ -49,7 +49,7 @@ from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from . import fused
 from .assembly import Assembler, AssemblyResult
-from .budget import initial_stresses, step_budget
+from .budget import step_budget
 from .dofs import DofMap, build_mesh
 from .failure import describe_failure
 from .forms import Material2D
@@ -319,7 +319,6 @@ class PlaneModel:
         if self.front_mesh is not None:
             state["mesh_y"] = self.front_mesh.rows
             state["remap_energy"] = 0.0
-        state.update(initial_stresses(self, state))
         state["stored_energy0"] = self.report.stored_energy(state)
         return state
 
@@ -442,7 +441,7 @@ class PlaneModel:
                    lower: FloatArray | float = 0.0) -> State:
         """The accepted state: fields, rates, pressures, the resistance slider and friction
         anchors, and the energy-budget integrals (per unit reference cross-section, J/m²; the
-        dissipations by :func:`.budget.step_budget`, the trapezoid rule of the ram work)."""
+        work and dissipations by :func:`.budget.step_budget`)."""
         dofs = self.dofs
         J = aux["J"]
         J_n = old["J"]
@@ -458,9 +457,11 @@ class PlaneModel:
 
             g = clip_between((old["J_s"] - J) / wres, lower)[1]  # the step's window
             extra["J_s"] = J + wres * g
-        diss, stresses = step_budget(self, old, u, theta, J, aux, dt, J_star, dt_eff, g, lower)
+        diss, stresses = step_budget(self, old, u, theta, J, aux, dt, J_star, dt_eff, g, lower,
+                                     p_top, d)
         extra.update(stresses)
-        visc, fric, plate, wall = (diss[k] for k in ("viscous", "resistance", "plate", "wall"))
+        work, visc, fric, plate, wall = (diss[k] for k in ("work", "viscous", "resistance",
+                                                           "plate", "wall"))
         if "J_prev" in old:
             extra["J_prev2"] = old["J_prev"]
         if "mesh_y" in old:  # front-following rows (:mod:`.adapt`)
@@ -471,7 +472,6 @@ class PlaneModel:
             cap = 30.0 * self.slip
             scale = np.where(norm > cap, cap / np.maximum(norm, 1e-300), 1.0)
             extra["u_w"] = u - w_slip * scale[:, None]
-        work = 0.5 * (p_top + old["ram_pressure"]) * (d - old["d"])
         return {"t": float(t), "dt": float(dt), "u": u, "theta": theta, "J": J, "J_prev": J_n,
                 "u_rate": (u - old["u"]) / dt, "theta_rate": (theta - old["theta"]) / dt,
                 "d": d, "ram_displacement": d,
