@@ -3,11 +3,13 @@ ram work = Δ(stored energy) + viscous + friction + resistance dissipation, clos
 a Maxwell-start run once the interface is resolved.
 
 Tolerances are the column's: 0.1 % of the ram work without wall friction, 1 % with it (friction
-then takes about half of the work). Measured (40 × 4 elements, h ≈ δ/4.5): cell 4.8e-4, cell
-with plate friction 2.7e-3, die 3.9e-4, die with wall friction 2.8e-3. The closure degrades on
-under-resolved meshes (10 elements, h ≈ δ: 4 %; 20: 0.9 %) — elements there snap through the spinodal range in a step,
-where the one-step quadrature of the dissipation is poor — and barely with rtol (4.3 % → 3.4 %
-for rtol 2e-3 → 2e-4), so this is the resolution the warning asks for, not the time step.
+then takes about half of the work). Measured (40 × 4 elements, h ≈ δ/4.5; the dissipations by
+the ram work's trapezoid rule, :mod:`phasefront.plane.budget`): cell 4.9e-4, cell with plate
+friction 1.5e-4, die 4.9e-4, die with wall friction 1.4e-4 (end-of-step dissipations: 9.8e-4,
+2.9e-3, 9.8e-4, 3.4e-3). Nearly all of it is the first step, which relaxes the Maxwell profile
+(not a discrete equilibrium) by the end-of-step rule: on under-resolved meshes, farther from
+their equilibrium, it is larger (10 elements, h ≈ δ: 4.1 %, at rtol 2e-3 and 2e-4 alike; 20:
+0.85 %), the rest of the run closing to ~1e-5.
 """
 
 from __future__ import annotations
@@ -58,7 +60,7 @@ def test_energy_budget_closes_through_an_unloading_into_tension(walls: dict) -> 
     """The resistance reverses over a few steps at the reversal and its window switches points
     off in a step in tension: the dissipations by the ram work's trapezoid rule on their forces
     (:mod:`phasefront.plane.budget`) close the budget to the stored energy's trapezoid error,
-    9e-6 / 2e-6 of the work (end-of-step dissipations: 2.2e-2 / 8.2e-3)."""
+    8.4e-6 / 1.7e-6 of the work (end-of-step dissipations: 2.2e-2 / 8.2e-3)."""
     scene = pf.Scene.from_dict({
         "geometry": {"kind": "cell", "height": 0.05, "width": 0.05, "thickness": 0.002,
                      "elements": 6, "lateral_elements": 6},
