@@ -6,10 +6,11 @@ Scene: the energy-budget cell of test_plane_energy.py (5 × 50 mm, 4 columns, Ma
 (0.31 mm, verified against the 1D column in test_plane_column.py). Measured (this branch):
 
 - without plates: ram pressure after nucleation within 7.0e-4 (median) / 9.5e-4 (max), front
-  position within 0.04 mm; energy residual 8.9e-5 of the ram work with the remap term
-  (remap_energy 3.8e-4 of it); mass error 1.6e-15;
-- with plates: 3.5e-4 / 1.2e-3, 0.02 mm; residual 2.95e-3 (the uniform run's 2.97e-3), remap
-  3.9e-4; mass error 1.3e-15.
+  position within 0.04 mm; energy residual 6.8e-5 of the ram work with the remap term
+  (remap_energy 3.8e-4 of it; the uniform run's 3.8e-5); mass error 1.6e-15;
+- with plates: 3.5e-4 / 1.2e-3, 0.02 mm; residual 1.5e-4 (the uniform run's 2.0e-5; 2.95e-3
+  and 2.97e-3 with end-of-step dissipations, :mod:`phasefront.plane.budget`), remap 3.8e-4;
+  mass error 1.3e-15.
 
 Tolerances: 2e-3 (median) / 3e-3 (max) of the ram pressure, 0.1 mm of the front — the 160-row
 run's own distance from the 1D column is 4.9e-4 / 4.5e-3 and 0.37 mm; the energy budget's
