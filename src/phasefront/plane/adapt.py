@@ -40,6 +40,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .budget import STRESS_KEYS
+
 __all__ = ["graded_rows", "FrontMesh", "interp_matrix", "overlap_matrix"]
 
 FloatArray = NDArray[np.float64]
@@ -239,6 +241,8 @@ class FrontMesh:
             new["J_prev"] = older["J"] if older is not None else jprev
         if jprev2 is not None:
             new["J_prev2"] = jprev2
+        for key in STRESS_KEYS:  # not an equilibrium: the next step's budget by its end
+            new.pop(key, None)  # values (:mod:`.budget`)
         e_after = md.report.stored_energy(new)
         new["remap_energy"] = float(st.get("remap_energy", 0.0)) + (e_after - e_before)
         if older is not None:
