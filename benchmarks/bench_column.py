@@ -97,8 +97,9 @@ def measure(P: ColumnProblem, time_: np.ndarray, p: np.ndarray, front: np.ndarra
     return out
 
 
-def run_phasefront(P: ColumnProblem, elements: int, rtol: float) -> dict[str, Any]:
-    sc = scene_from_problem(P, elements, rtol)
+def run_phasefront(P: ColumnProblem, elements: int, rtol: float,
+                   scheme: str = "bdf2") -> dict[str, Any]:
+    sc = scene_from_problem(P, elements, rtol, scheme=scheme)
     with common.quiet():
         t0 = time.perf_counter()
         r = pf.run(sc, progress=False)
@@ -140,20 +141,27 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
     if not quick:
         scenes["B"] = dict(width_cells=200.0)
     plan: dict[str, dict[str, list[tuple[int, float]]]] = {
+        # phasefront: (elements, rtol) with the default BDF2, (elements, rtol, "bdf3") with
+        # numerics.scheme = "bdf3" (third order: fewer steps at tight rtol)
         "A": {"phasefront": [(n, rt) for n in (50, 100, 200, 400, 800)
                              for rt in (1e-3, 1e-4, 2e-5)]
-              + [(800, 5e-6), (1600, 2e-5), (1600, 5e-6)],
+              + [(800, 5e-6), (1600, 2e-5), (1600, 5e-6)]
+              + [(n, rt, "bdf3") for n in (100, 200, 400, 800) for rt in (1e-3, 1e-4, 2e-5)]
+              + [(800, 5e-6, "bdf3"), (1600, 5e-6, "bdf3")],
               "mol_scipy": [(50, 1e-4), (100, 1e-4), (200, 1e-4), (200, 1e-5), (400, 1e-5)],
               "fipy": [(100, 1e-3), (200, 1e-3)],
               "pypde": [(100, 1e-4), (200, 1e-4)]},
         "B": {"phasefront": [(n, rt) for n in (250, 500, 1000, 2000) for rt in (1e-3, 1e-4)]
-              + [(2000, 2e-5), (4000, 1e-4)],
+              + [(2000, 2e-5), (4000, 1e-4)]
+              + [(n, rt, "bdf3") for n in (500, 1000, 2000) for rt in (1e-3, 3e-4, 1e-4)]
+              + [(2000, 2e-5, "bdf3")],
               "mol_scipy": [(250, 1e-4), (500, 1e-4), (1000, 1e-4)],
               "fipy": [(500, 1e-3)],
               "pypde": []},
     }
     if quick:
-        plan["A"] = {"phasefront": [(100, 1e-3), (200, 1e-4), (400, 1e-4), (400, 2e-5)],
+        plan["A"] = {"phasefront": [(100, 1e-3), (200, 1e-4), (400, 1e-4), (400, 2e-5),
+                                    (400, 2e-5, "bdf3")],
                      "mol_scipy": [(100, 1e-4), (200, 1e-4), (200, 1e-5)],
                      "fipy": [], "pypde": []}
     out: dict[str, Any] = {}
@@ -187,10 +195,11 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
         for solver, runs in plan[key].items():
             if solver != "phasefront" and solver not in peers:
                 continue
-            for n, rt in runs:
+            for n, rt, *opt in runs:
+                scheme = opt[0] if opt else "bdf2"
                 try:
                     if solver == "phasefront":
-                        res = timed(lambda: run_phasefront(P, n, rt), repeat)
+                        res = timed(lambda: run_phasefront(P, n, rt, scheme), repeat)
                     else:
                         res = timed(lambda: run_peer(solver, P, n, rt), repeat)
                 except ImportError as exc:
@@ -202,8 +211,11 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
                     continue
                 m = measure(P, *res.pop("_series"), refs)
                 row = {"solver": solver, "n": n, "rtol": rt, **res, **m}
+                if solver == "phasefront":
+                    row["scheme"] = scheme
                 rows.append(row)
-                print(f"   {solver:10s} n={n:5d} rtol={rt:7.1e}  runtime {row['runtime']:8.3f} s"
+                label = f"{solver} {scheme}" if solver == "phasefront" else solver
+                print(f"   {label:15s} n={n:5d} rtol={rt:7.1e}  runtime {row['runtime']:8.3f} s"
                       f"  err_tw {m['err_tw']:.2e}  err_formula {m['err_formula']:.2e}  "
                       f"front-speed err {m['err_front_speed']:.2e}"
                       + (f"  (numba compile {row['compile_time']:.1f} s, excluded)"
@@ -213,7 +225,8 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
         print(common.table(ratios, [("peer", "peer", ""), ("peer_n", "cells", "d"),
                                     ("peer_rtol", "rtol", ".0e"), ("peer_err", "peer err", ".2e"),
                                     ("peer_runtime", "peer s", ".3f"), ("pf_n", "pf elements", "d"),
-                                    ("pf_rtol", "pf rtol", ".0e"), ("pf_err", "pf err", ".2e"),
+                                    ("pf_rtol", "pf rtol", ".0e"), ("pf_scheme", "scheme", ""),
+                                    ("pf_err", "pf err", ".2e"),
                                     ("pf_runtime", "pf s", ".3f"), ("ratio", "speed-up", ".2f")]))
         best = best_peer_ratio(rows, "err_tw")
         out[key] = {"problem": {"L": P.L, "eta": P.eta, "kappa": P.kappa, "v": P.v,
@@ -222,10 +235,14 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
                     "references": {**refs, "theory_plateau_pressure": theory_pl},
                     "agreement": agree, "runs": rows, "speedups": ratios, "best_peer": best}
         series = {}
-        for solver in ("phasefront", "mol_scipy", "fipy", "pypde"):
-            rs = [r for r in rows if r["solver"] == solver and "err_tw" in r]
+        for label, solver, scheme in (("phasefront", "phasefront", "bdf2"),
+                                      ("phasefront bdf3", "phasefront", "bdf3"),
+                                      ("mol_scipy", "mol_scipy", None), ("fipy", "fipy", None),
+                                      ("pypde", "pypde", None)):
+            rs = [r for r in rows if r["solver"] == solver and "err_tw" in r
+                  and r.get("scheme") == scheme]
             if rs:
-                series[solver] = ([r["err_tw"] for r in rs], [r["runtime"] for r in rs])
+                series[label] = ([r["err_tw"] for r in rs], [r["runtime"] for r in rs])
         common.loglog_plot(common.RESULTS / f"bench_column_frictionless_{key}.png", series,
                            "relative plateau error (vs exact travelling wave)", "runtime / s",
                            f"frictionless column, δ = L/{P.L / P.interface_width:.0f}: "
@@ -245,9 +262,16 @@ def speedups(rows: list[dict[str, Any]], err: str) -> list[dict[str, Any]]:
         out.append({"peer": r["solver"], "peer_n": r["n"], "peer_rtol": r["rtol"],
                     "peer_err": r[err], "peer_runtime": r["runtime"],
                     "pf_n": q["n"] if q else None, "pf_rtol": q["rtol"] if q else None,
+                    "pf_scheme": q.get("scheme", "bdf2") if q else None,
                     "pf_err": q[err] if q else None, "pf_runtime": q["runtime"] if q else None,
                     "ratio": r["runtime"] / q["runtime"] if q else None})
     return out
+
+
+def _pf_label(q: dict[str, Any]) -> str:
+    """``elements/rtol`` of a phasefront run, with its scheme when not the default BDF2."""
+    scheme = q.get("scheme", "bdf2")
+    return f"{q['n']}/{q['rtol']:.0e}" + ("" if scheme == "bdf2" else f" {scheme}")
 
 
 def best_peer_ratio(rows: list[dict[str, Any]], err: str) -> dict[str, Any]:
@@ -267,7 +291,7 @@ def best_peer_ratio(rows: list[dict[str, Any]], err: str) -> dict[str, Any]:
             continue
         q = min(ok, key=lambda q: q["runtime"])
         levels.append({"error": eps, "best_peer": f"{bp['solver']} {bp['n']}",
-                       "peer_runtime": bp["runtime"], "pf": f"{q['n']}/{q['rtol']:.0e}",
+                       "peer_runtime": bp["runtime"], "pf": _pf_label(q),
                        "pf_runtime": q["runtime"], "ratio": bp["runtime"] / q["runtime"]})
     finite = [lv["ratio"] for lv in levels if lv["ratio"] is not None]
     return {"levels": levels, "min_ratio": min(finite) if finite else None,

@@ -76,3 +76,30 @@ def test_step_error_picks_the_estimate_from_the_states():
     assert step_error(new, old, {"dt": DT1}, "y", 1, "rms", w) == pytest.approx(
         reduce_error(euler, "rms", w), rel=1e-14)
     assert step_error(new, old, {"dt": DT1}, "y", 2, "max", w) < 1e-14
+
+
+def test_bdf3_estimate_is_exact_for_cubics_and_bdf2_is_not():
+    """BDF3's Milne estimate (cubic extrapolation of four states, unequal steps) vanishes on a
+    cubic trajectory; BDF2's does not; ``step_error`` picks BDF3's at order 3 when ``old``
+    carries ``y_prev3`` and ``older`` its ``dt_prev``, BDF2's otherwise."""
+    from phasefront.stepping.time_error import step_error
+
+    DT2 = 0.2
+
+    def f(t: float) -> np.ndarray:
+        return 1.0 + POINTS * t - 0.5 * POINTS * t * t + 0.3 * POINTS * t ** 3
+
+    y, y0, y1, y2 = history(f)
+    y3 = f(T0 - DT0 - DT1 - DT2)
+    assert np.max(milne_error(y, T, y0, T0, y1, DT0, y2, DT1, y3, DT2)) < 1e-13
+    bdf2 = milne_error(y, T, y0, T0, y1, DT0, y2, DT1)
+    assert np.max(bdf2) > 1e-3
+    w = np.ones_like(POINTS)
+    new = {"t": T, "y": y}
+    old = {"t": T0, "dt": DT0, "y": y0, "y_prev": y1, "y_prev2": y2, "y_prev3": y3}
+    older = {"dt": DT1, "dt_prev": DT2}
+    assert step_error(new, old, older, "y", 3, "max", w) < 1e-13
+    assert step_error(new, old, older, "y", 2, "max", w) == pytest.approx(bdf2.max(), rel=1e-14)
+    # without the fourth state (BDF3's second step) order 3 falls back to BDF2's estimate
+    assert step_error(new, {k: v for k, v in old.items() if k != "y_prev3"}, older, "y", 3,
+                      "max", w) == pytest.approx(bdf2.max(), rel=1e-14)

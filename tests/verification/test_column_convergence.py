@@ -3,8 +3,8 @@
 - h: the plateau of the frictionless seeded column converges at second order (P1, nodal
   quadrature) to the travelling-wave value.
 - Δt: with the spatial mesh fixed, the plateau error against a tight-tolerance run falls as
-  (number of steps)^−2 for BDF2 and ^−1 for backward Euler, with the time error measured in
-  the max norm or the rms (``numerics.error_norm``).
+  (number of steps)^−3 for BDF3, ^−2 for BDF2 and ^−1 for backward Euler, with the time error
+  measured in the max norm or the rms (``numerics.error_norm``).
 - The hand-vectorised banded path equals the skfem-assembled weak form with the same (nodal)
   quadrature to the Newton tolerance; with Gauss quadrature (consistent mass) the difference is
   the O(h²) discretisation error.
@@ -53,7 +53,10 @@ def time_reference() -> float:
     ("bdf2", 2, (3e-3, 1e-3, 3e-4), "max"), ("euler", 1, (1e-2, 3e-3, 1e-3), "max"),
     # the rms over the column is ~10× below the max at the front (measured: rms at rtol 3e-4
     # takes the steps of max at 3e-3), hence tolerances 10× lower for the same steps
-    ("bdf2", 2, (3e-4, 1e-4, 3e-5), "rms")])
+    ("bdf2", 2, (3e-4, 1e-4, 3e-5), "rms"),
+    # BDF3 at the same tolerances as BDF2 takes ~40 % fewer steps; its error falls at third
+    # order in the steps
+    ("bdf3", 3, (3e-3, 1e-3, 3e-4), "max")])
 def test_time_convergence_order(time_reference, scheme, order, tolerances, norm):
     pts = [plateau(200, scheme=scheme, rtol=rt, error_norm=norm) for rt in tolerances]
     steps = np.array([s for _, s in pts], dtype=float)

@@ -40,6 +40,13 @@ def _ring_column(elements: int, **extra: Any) -> dict[str, Any]:
 SCENES: dict[str, dict[str, Any]] = {
     "plateau_bdf2": seeded_column(160),
     "plateau_euler_rms": seeded_column(160, numerics={"scheme": "euler", "error_norm": "rms"}),
+    "plateau_bdf3": seeded_column(160, numerics={"scheme": "bdf3"}),
+    "janssen_bdf3_unloading": {
+        "geometry": {"height": 0.1, "elements": 100, "diameter": 0.1},
+        "material": {"energy": RingTangent(), "viscosity": 10.0, "capillarity": 0.0},
+        "walls": {"friction": 0.3, "lateral_ratio": 0.4},
+        "ram": {"history": [[0.0, 0.0], [30.0, 0.003], [45.0, 0.0015]]},
+        "numerics": {"scheme": "bdf3", "error_norm": "rms"}},
     "unloading_cycle": {**seeded_column(160), "ram": {"history": [[0.0, 0.0], [8.0, 0.012],
                                                                   [14.0, 0.006]]}},
     "pressure_control": {**seeded_column(160), "ram": {"pressure": [[0.0, 980.0], [4.0, 1100.0]]}},
@@ -84,6 +91,13 @@ def test_compiled_run_equals_numpy(name: str) -> None:
     scales = {"energy_residual": peak("ram_work", "stored_energy"),
               "error_estimate": peak("lam_max"),
               "front_speed": peak("front_reference") / float(np.min(h["dt"][1:]))}
+    if SCENES[name].get("numerics", {}).get("scheme") == "bdf3":
+        # BDF3's step comes from Milne's estimate on the cubic extrapolation, whose weights
+        # (4, −6, 4, −1 at constant steps, Σ|k| = 15; BDF2's quadratic: 3, −3, 1) amplify the
+        # ulp-level λ differences of the two paths (measured: one step from the same state
+        # gives λ within 1 ulp and the same estimate; over plateau_bdf3 the dt column differs
+        # by 3.3e-12 of its largest value): dt is compared on 15 × its scale
+        scales["dt"] = 15.0 * peak("dt")
     for key in h:
         x, y = h[key], b.history[key]
         if key == "mass_error":  # itself a rounding residual: compare against its own bound

@@ -92,8 +92,10 @@ def _stop_after(calls: int) -> Iterator[Any]:
     yield Flag()
 
 
-def test_marched_run_resumes_exactly(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    scene = _compiled(SCENES["paper_column_resistance"], checkpoint_every=7)
+@pytest.mark.parametrize("scheme", ["bdf2", "bdf3"])
+def test_marched_run_resumes_exactly(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                     scheme: str) -> None:
+    scene = _compiled(SCENES["paper_column_resistance"], checkpoint_every=7, scheme=scheme)
     scene["output"] = {"every": 0.5}
     saved: list[int] = []
     save = CheckpointTracker.save

@@ -361,14 +361,15 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
 
 @numba.njit(**_NJ)
 def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
+               lam_prev2: Any, dt_n1: float, disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
                window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
                kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
                knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any,
                W: Any) -> int:
     """One whole frictionless step of :meth:`.model.ColumnModel.step` (history point, Newton
     tolerance, predictor, projection, Newton with its retry from ``λ_n``, the energy budget
-    and the internal variables), for the compiled path's per-step cost. ``fp = [h, κ, η, p_f,
+    and the internal variables), for the compiled path's per-step cost; BDF3 when
+    ``dt_n1 > 0`` (:func:`._step_kernel.step_setup`). ``fp = [h, κ, η, p_f,
     w, p_scale, newton_tol, λ_lo, λ_hi, L]``. Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
     viscous, resistance, iterations, max|r|, Δt*]``; returns the reason code (0 converged,
     6: a non-finite new state). ``W``: :func:`frictionless_newton`'s work array
@@ -377,8 +378,8 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
     lam_star, dt_eff, tol, guess, moved, lower = step_setup(
-        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, disp, cval, d_n, window, lam_H, lam_L, h,
-        kappa, eta, p_scale, ntol, lo, hi, L, 2.0)
+        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, disp, cval, d_n, window,
+        lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, 2.0)
     fpn = np.empty(11)
     fpn[0], fpn[1], fpn[2], fpn[3], fpn[4], fpn[5] = h, kappa, eta, dt_eff, p_f, w
     fpn[6], fpn[7], fpn[8], fpn[9], fpn[10] = p_scale, tol, lo, hi, cval

@@ -77,7 +77,7 @@ def control_value(t: float, mode: int, ct: Any, cv: Any, offset: float) -> float
 
 @numba.njit(**_NJ)
 def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float,
-                 bdf2: bool, disp: bool, cval: float, p_n: Any, u_n: Any, d_n: float,
+                 bdf2: bool, lam_prev2: Any, dt_n1: float, disp: bool, cval: float, p_n: Any, u_n: Any, d_n: float,
                  lam_s: Any, has_res: bool, window: bool, lam_H: float, lam_L: float,
                  shift: Any, has_shift: bool, u_w: Any, m: Any, kd: Any, fp: Any, fj: Any,
                  max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any, coefs: Any,
@@ -92,8 +92,8 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
     lam_star, dt_eff, tol, guess, moved, lower = step_setup(
-        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, disp, cval, d_n, window, lam_H, lam_L, h,
-        kappa, eta, p_scale, ntol, lo, hi, L, fj[3])
+        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, disp, cval, d_n, window,
+        lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, fj[3])
     fpj = np.empty(14)
     fpj[0], fpj[1], fpj[2], fpj[3], fpj[4], fpj[5], fpj[6] = h, kappa, eta, dt_eff, p_f, w, p_scale
     fpj[7], fpj[8], fpj[9], fpj[10] = tol, lo, hi, cval
@@ -178,9 +178,9 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         ip[4] != 0, ip[5] != 0
     has_uw, has_mx, window, mode, disp = ip[6] != 0, ip[7] != 0, ip[8] != 0, ip[9], ip[10] != 0
     max_steps, budget = ip[11], ip[12]
-    bdf2 = order == 2
+    bdf2 = order >= 2
     expo = 1.0 / (1.0 + order)
-    f_lim = 1.5 if order == 2 else 1.0
+    f_lim = 1.0 if order == 1 else (1.5 if order == 2 else 11.0 / 6.0)
     level, stored0 = fj[6], fj[7]
     nouts = outs.shape[0]
     nstops = stops.shape[0]
@@ -236,15 +236,21 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         lam_n = Lr[head]
         lam_prev = Lr[pv] if has_prev else lam_n
         dt_n = S[head, DT]
+        pv2 = (head + NRING - 2) % NRING
+        # BDF3 (order 3) once three levels exist: Δt_{n−1} = the previous level's step
+        dt_n1 = S[pv, DT] if order == 3 and nlev >= 3 else 0.0
+        lam_prev2 = Lr[pv2] if dt_n1 > 0.0 else lam_n
         if has_uw:
-            c = janssen_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, disp, cval, Pr[head],
+            c = janssen_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, lam_prev2, dt_n1,
+                             disp, cval, Pr[head],
                              Ur[head], S[head, D], LSr[head], has_res, window, fj[4], fj[5],
                              shift, has_shift, UWr[head], m, kd, fp, fj, max_it, kinds, params,
                              factors, knots, coefs, Lr[tr], Pr[tr], Ur[tr], LSr[tr], UWr[tr],
                              res)
             wall = res[7]
         else:
-            c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, disp, cval, S[head, P],
+            c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, lam_prev2, dt_n1, disp,
+                           cval, S[head, P],
                            S[head, D], LSr[head], has_res, window, fj[4], fj[5], shift,
                            has_shift, m, kd, fp, max_it, kinds, params, factors, knots, coefs,
                            Lr[tr], Ur[tr], LSr[tr], res, W)
@@ -270,8 +276,11 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         if dt_n > 0.0 and has_prev:
             dt1 = S[pv, DT]
             b2 = bdf2 and nlev >= 3 and dt1 > 0.0
-            y2 = Lr[(head + NRING - 2) % NRING] if b2 else Lr[pv]
-            err = milne(Lr[tr], t_new, lam_n, t, Lr[pv], dt_n, y2, dt1, b2, rms, m)
+            y2 = Lr[pv2] if b2 else Lr[pv]
+            # BDF3's estimate needs a fourth level (and its step, S[pv2, DT])
+            dt2 = S[pv2, DT] if order == 3 and b2 and nlev >= 4 else 0.0
+            y3 = Lr[(head + NRING - 3) % NRING] if dt2 > 0.0 else y2
+            err = milne(Lr[tr], t_new, lam_n, t, Lr[pv], dt_n, y2, dt1, b2, rms, m, y3, dt2)
         if not math.isfinite(err):
             err = math.inf
         if err > rtol and dt > dt_min:

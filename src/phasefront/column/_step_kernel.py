@@ -19,7 +19,8 @@ import numpy as np
 from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
 
 __all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "step_setup", "advance",
-           "diagnostics", "diagnostics_from", "milne"]
+           "diagnostics", "diagnostics_from", "milne", "bdf3_coefficients",
+           "quadratic_extrapolation"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -183,13 +184,44 @@ def _ramp(x: float) -> float:
 
 
 @numba.njit(**_NJ)
+def bdf3_coefficients(dt: float, dt_n: float, dt_n1: float) -> tuple[float, float, float, float]:
+    """``(c₀, c₁, c₂, c₃)`` of the variable-step BDF3 rate ``λ_t ≈ c₀λ + c₁λ_n + c₂λ_{n−1} +
+    c₃λ_{n−2}`` (the derivative at ``t`` of the cubic through the four points; 1/s), with
+    ``a = Δt``, ``b = a + Δt_n``, ``c = b + Δt_{n−1}`` the distances back from ``t``:
+    ``c₀ = 1/a + 1/b + 1/c``, ``c₁ = −bc/(a(b−a)(c−a))``, ``c₂ = ac/(b(b−a)(c−b))``,
+    ``c₃ = −ab/(c(c−a)(c−b))`` (constant steps: 11/6, −3, 3/2, −1/3 over Δt)."""
+    a = dt
+    b = a + dt_n
+    c = b + dt_n1
+    c0 = 1.0 / a + 1.0 / b + 1.0 / c
+    c1 = -(b * c) / (a * (b - a) * (c - a))
+    c2 = (a * c) / (b * (b - a) * (c - b))
+    c3 = -(a * b) / (c * (c - a) * (c - b))
+    return c0, c1, c2, c3
+
+
+@numba.njit(**_NJ)
+def quadratic_extrapolation(dt: float, dt_n: float, dt_n1: float) -> tuple[float, float, float]:
+    """Weights of ``λ_n, λ_{n−1}, λ_{n−2}`` in the quadratic extrapolation to ``t_n + Δt``
+    (:func:`phasefront.column.bdf.quadratic_extrapolation`, same operations)."""
+    a = dt
+    b = a + dt_n
+    c = b + dt_n1
+    return (b * c) / (dt_n * (dt_n + dt_n1)), -(a * c) / (dt_n * dt_n1), \
+        (a * b) / ((dt_n + dt_n1) * dt_n1)
+
+
+@numba.njit(**_NJ)
 def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               disp: bool, cval: float, d_n: float, window: bool, lam_H: float, lam_L: float,
-               h: float, kappa: float, eta: float, p_scale: float, ntol: float, lo: float,
-               hi: float, L: float, two: float) -> tuple[Any, float, float, Any, bool, Any]:
+               lam_prev2: Any, dt_n1: float, disp: bool, cval: float, d_n: float,
+               window: bool, lam_H: float, lam_L: float, h: float, kappa: float, eta: float,
+               p_scale: float, ntol: float, lo: float, hi: float, L: float,
+               two: float) -> tuple[Any, float, float, Any, bool, Any]:
     """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
-    computes it: the history point ``(λ*, Δt*)`` (BDF2 with ω = Δt/Δt_n, backward Euler on the
-    first step), the Newton tolerance with its round-off floor, the predictor (uniform
+    computes it: the history point ``(λ*, Δt*)`` (BDF3 from ``λ_n, λ_{n−1}, λ_{n−2}`` when
+    ``dt_n1 = t_{n−1} − t_{n−2} > 0``, else BDF2 with ω = Δt/Δt_n, backward Euler on the
+    first step; :meth:`.model.ColumnModel.history_point`), the Newton tolerance with its
+    round-off floor, the predictor (uniform
     compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
     it leaves the domain) and whether it moved, and the resistance's lower bound ``−χ(λ_n)``.
     ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
@@ -197,7 +229,12 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
     n = lam_n.shape[0]
     lam_star = np.empty(n)
-    if bdf2 and dt_n > 0.0 and has_prev:
+    if dt_n1 > 0.0 and dt_n > 0.0 and has_prev:
+        c0, c1, c2, c3 = bdf3_coefficients(dt, dt_n, dt_n1)
+        dt_eff = 1.0 / c0
+        for i in range(n):
+            lam_star[i] = -(c1 * lam_n[i] + c2 * lam_prev[i] + c3 * lam_prev2[i]) / c0
+    elif bdf2 and dt_n > 0.0 and has_prev:
         om = dt / dt_n
         a = (1 + om) ** two / (1 + 2 * om)
         b = om * om / (1 + 2 * om)
@@ -218,7 +255,12 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         for i in range(n):
             guess[i] = lam_n[i] - (cval - d_n) / L
         moved = True
-    if dt_n > 0 and has_prev:
+    if dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3: the quadratic through the last three
+        g0, g1, g2 = quadratic_extrapolation(dt, dt_n, dt_n1)
+        for i in range(n):
+            guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i]
+        moved = True
+    elif dt_n > 0 and has_prev:
         for i in range(n):
             guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
         moved = True
@@ -374,12 +416,31 @@ def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, 
 
 @numba.njit(**_NJ)
 def milne(y: Any, t: float, y0: Any, t0: float, y1: Any, dt0: float, y2: Any, dt1: float,
-          bdf2: bool, rms: bool, w: Any) -> float:
+          bdf2: bool, rms: bool, w: Any, y3: Any, dt2: float) -> float:
     """:func:`phasefront.stepping.time_error.milne_error` reduced by ``max`` or the weighted
-    rms (:func:`~phasefront.stepping.time_error.reduce_error`)."""
+    rms (:func:`~phasefront.stepping.time_error.reduce_error`); BDF3's estimate when
+    ``dt2 > 0`` (``y3`` at ``t0 − dt0 − dt1 − dt2``)."""
     n = y.shape[0]
     acc = 0.0
     wsum = 0.0
+    if dt2 > 0.0:
+        t1 = t0 - dt0
+        t2 = t1 - dt1
+        t3 = t2 - dt2
+        k1 = (t - t0) * (t - t2) * (t - t3) / ((t1 - t0) * (t1 - t2) * (t1 - t3))
+        k2 = (t - t0) * (t - t1) * (t - t3) / ((t2 - t0) * (t2 - t1) * (t2 - t3))
+        k3 = (t - t0) * (t - t1) * (t - t2) / ((t3 - t0) * (t3 - t1) * (t3 - t2))
+        for i in range(n):
+            e = 3.0 / 25.0 * abs((y[i] - y0[i]) - (k1 * (y1[i] - y0[i]) + k2 * (y2[i] - y0[i])
+                                                   + k3 * (y3[i] - y0[i])))
+            if rms:
+                acc += w[i] * e * e
+                wsum += w[i]
+            elif not e <= acc:
+                acc = e
+        if rms:
+            return math.sqrt(acc / wsum)
+        return acc
     if bdf2:
         tm = t0 - dt0
         tmm = tm - dt1

@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 from ..energy import Energy
 from ..energy.base import Scaled, Sum
 from ..errors import SceneError
+from .bdf import EFFECTIVE_STEP_FACTOR, bdf3_history
 from .janssen import PUSH_SCALE
 
 __all__ = ["available", "energy_table", "use_compiled", "EnergyTable", "REASONS"]
@@ -176,7 +177,7 @@ def _steps() -> Any:
 def max_step(model: Any, state: dict, dt: float) -> float:
     """:meth:`.model.ColumnModel.max_step` in one compiled pass (Sturm counts, no LAPACK)."""
     g = model.grid
-    f = 1.5 if model.order == 2 else 1.0
+    f = EFFECTIVE_STEP_FACTOR[model.order]
     return float(_steps().spinodal_limit(state["lam"], g.weights, model._kd, model.kappa, g.h,
                                          model.eta, float(dt), f, *model.table))
 
@@ -186,11 +187,25 @@ def error_estimate(model: Any, new: dict, old: dict, older: dict | None) -> floa
     if old.get("dt", 0.0) <= 0.0 or "lam_prev" not in old:
         return 0.0
     dt1 = older.get("dt", 0.0) if older is not None else 0.0
-    bdf2 = model.order == 2 and "lam_prev2" in old and dt1 > 0.0
+    bdf2 = model.order >= 2 and "lam_prev2" in old and dt1 > 0.0
     y2 = old["lam_prev2"] if bdf2 else old["lam_prev"]
+    dt2 = (float(older.get("dt_prev", 0.0)) if older is not None and bdf2 and model.order == 3
+           and "lam_prev3" in old else 0.0)
+    y3 = old["lam_prev3"] if dt2 > 0.0 else y2
     return float(_steps().milne(new["lam"], float(new["t"]), old["lam"], float(old["t"]),
                                 old["lam_prev"], float(old["dt"]), y2, float(dt1), bdf2,
-                                model.scene.numerics.error_norm == "rms", model.grid.weights))
+                                model.scene.numerics.error_norm == "rms", model.grid.weights,
+                                y3, dt2))
+
+
+def _bdf3_inputs(model: Any, state: dict) -> tuple[Any, float]:
+    """``(λ_{n−2}, Δt_{n−1})`` for a BDF3 step from ``state`` (``Δt_{n−1} = 0``: not BDF3,
+    the kernels' history point is then BDF2's or backward Euler's)."""
+    if model.order == 3 and "lam_prev2" in state and "u_prev2" in state:
+        dt_n1 = float(state.get("dt_prev", 0.0))
+        if dt_n1 > 0.0:
+            return state["lam_prev2"], dt_n1
+    return state["lam"], 0.0
 
 
 def diagnostics(model: Any, state: dict) -> dict[str, float]:
@@ -231,8 +246,9 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
     lam_s_new = np.empty(n if has_res else 1)
     res = np.empty(7)
     disp = control.kind == "displacement"
+    prev2, dt_n1 = _bdf3_inputs(model, state)
     code = kern.fused_step(lam_n, prev if prev is not None else lam_n, prev is not None,
-                           float(state["dt"]), float(dt), model.order == 2, disp,
+                           float(state["dt"]), float(dt), model.order >= 2, prev2, dt_n1, disp,
                            float(control.value), float(state["P"]), float(state["d"]),
                            lam_s if lam_s is not None else _zeros(n), has_res, window,
                            mx.lam_H if mx is not None else 0.0,
@@ -257,6 +273,8 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
         new["lam_s"] = lam_s_new if has_res else lam_s
     if prev is not None:
         new["lam_prev2"] = prev
+    if model.order == 3:
+        new.update(bdf3_history(state))
     return StepOutcome(new, True, its, "", resid, finite=bool(np.isfinite(ram_work)))
 
 
@@ -277,9 +295,10 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
     lam_s_new = np.empty(n)
     res = np.empty(8)
     fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale, 2.0])
+    prev2, dt_n1 = _bdf3_inputs(model, state)
     code = kern.janssen_step(state["lam"], prev if prev is not None else state["lam"],
-                             prev is not None, float(state["dt"]), float(dt), model.order == 2,
-                             control.kind == "displacement", float(control.value), state["p"],
+                             prev is not None, float(state["dt"]), float(dt), model.order >= 2,
+                             prev2, dt_n1, control.kind == "displacement", float(control.value), state["p"],
                              state["u"], float(state["d"]),
                              lam_s if lam_s is not None else _zeros(n), has_res,
                              model.p_f > 0.0 and mx is not None,
@@ -309,4 +328,6 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
     new["u_w"] = u_w_new
     if prev is not None:
         new["lam_prev2"] = prev
+    if model.order == 3:
+        new.update(bdf3_history(state))
     return StepOutcome(new, True, its, "", resid, finite=True)

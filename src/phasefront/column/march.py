@@ -90,6 +90,8 @@ class ColumnMarch:
             self.L[k - 2], self.U[k - 2] = st["lam_prev2"], old["u_prev"]
         if nlev >= 4:
             self.L[k - 3] = old["lam_prev2"]
+        if self.model.order == 3 and old is not None and "u_prev2" in old:
+            self.U[k - 3] = old["u_prev2"]
         for j, s in ((0, st), (k - 1, old)):
             if s is None:
                 continue
@@ -98,6 +100,8 @@ class ColumnMarch:
                 self.LS[j] = s["lam_s"]
             if self.has_uw:
                 self.UW[j] = s["u_w"]
+        if nlev >= 3:  # the step of level n−2 (BDF3's error estimate; its history point
+            self.S[k - 2, 1] = float(old.get("dt_prev", 0.0))  # reads level n−1's, S[k−1])
         self.fj[7] = float(st["stored_energy0"])
         self.iv[0], self.iv[1] = 0, nlev
 
@@ -121,6 +125,12 @@ class ColumnMarch:
             out["u_w"] = self.UW[slot].copy()
         if nlev - j >= 3:
             out["lam_prev2"] = self.L[(slot - 2) % k].copy()
+        if self.model.order == 3:  # bdf3_history of the level before
+            out["dt_prev"] = float(self.S[(slot - 1) % k, 1]) if nlev - j >= 2 else 0.0
+            if nlev - j >= 3:
+                out["u_prev2"] = self.U[(slot - 2) % k].copy()
+            if nlev - j >= 4:
+                out["lam_prev3"] = self.L[(slot - 3) % k].copy()
         return out
 
     # -- one call ---------------------------------------------------------------------------

@@ -32,6 +32,8 @@ from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
+from .bdf import (EFFECTIVE_STEP_FACTOR, SCHEME_ORDER, bdf3_coefficients, bdf3_history,
+                  quadratic_extrapolation)
 from . import compiled
 from .compiled import use_compiled
 from .frictionless import solve_frictionless_step
@@ -190,7 +192,7 @@ class ColumnModel:
     @property
     def order(self) -> int:
         """Order of the time integration (the driver's step-size exponent is 1/(order + 1))."""
-        return 2 if self.scene.numerics.scheme == "bdf2" else 1
+        return SCHEME_ORDER[self.scene.numerics.scheme]
 
     def history_point(self, state: State, dt: float) -> tuple[Array, Array, float]:
         """``(λ*, u*, Δt*)`` such that the scheme's rate is ``(λ − λ*)/Δt*``.
@@ -198,10 +200,19 @@ class ColumnModel:
         Backward Euler: ``λ* = λ_n``, ``Δt* = Δt``. Variable-step BDF2 with ``ω = Δt/Δt_n``:
         ``λ_t ≈ [(1+2ω) λ − (1+ω)² λ_n + ω² λ_{n−1}] / (Δt (1+ω))``, i.e.
         ``Δt* = Δt (1+ω)/(1+2ω)``, ``λ* = [(1+ω)² λ_n − ω² λ_{n−1}]/(1+2ω)`` (same for u).
-        The first step, without a previous one, is backward Euler.
+        Variable-step BDF3 (``numerics.scheme = "bdf3"``): ``λ_t ≈ c₀λ + c₁λ_n + c₂λ_{n−1} +
+        c₃λ_{n−2}`` (:func:`bdf3_coefficients`), ``Δt* = 1/c₀``, ``λ* = −(c₁λ_n + c₂λ_{n−1} +
+        c₃λ_{n−2})/c₀``. The first step, without a previous one, is backward Euler; BDF3's
+        second is BDF2.
         """
         if self.order == 1 or state["dt"] <= 0.0 or "lam_prev" not in state:
             return state["lam"], state["u"], dt
+        if (self.order == 3 and state.get("dt_prev", 0.0) > 0.0 and "lam_prev2" in state
+                and "u_prev2" in state):
+            c0, c1, c2, c3 = bdf3_coefficients(dt, state["dt"], state["dt_prev"])
+            lam_star = -(c1 * state["lam"] + c2 * state["lam_prev"] + c3 * state["lam_prev2"]) / c0
+            u_star = -(c1 * state["u"] + c2 * state["u_prev"] + c3 * state["u_prev2"]) / c0
+            return lam_star, u_star, 1.0 / c0
         w = dt / state["dt"]
         a, b, c = (1 + w) ** 2 / (1 + 2 * w), w * w / (1 + 2 * w), dt * (1 + w) / (1 + 2 * w)
         return a * state["lam"] - b * state["lam_prev"], a * state["u"] - b * state["u_prev"], c
@@ -224,7 +235,7 @@ class ColumnModel:
             return np.inf
         # Cheap exit: the plain bound η/Δt* > −min φ'' already holds for the proposed step
         # (Δt* ≥ Δt/1.5 for BDF2), so the eigenvalue is computed only when it may bind.
-        if self.eta / (dt / (1.5 if self.order == 2 else 1.0)) > -d2_min / 0.8:
+        if self.eta / (dt / EFFECTIVE_STEP_FACTOR[self.order]) > -d2_min / 0.8:
             return np.inf
         from scipy.linalg import eigvalsh_tridiagonal
 
@@ -237,8 +248,9 @@ class ColumnModel:
         if mu >= 0.0:
             return np.inf
         dt_eff = 0.8 * self.eta / (-mu)
-        # Δt* = Δt (1+ω)/(1+2ω) ≥ Δt/2 for BDF2 with ω ≤ 2: allow Δt up to 1.5 Δt*.
-        return dt_eff * (1.5 if self.order == 2 else 1.0)
+        # Δt* = Δt (1+ω)/(1+2ω) ≥ Δt/2 for BDF2 with ω ≤ 2: allow Δt up to 1.5 Δt*
+        # (BDF3: 11/6, its constant-step Δt/Δt*).
+        return dt_eff * EFFECTIVE_STEP_FACTOR[self.order]
 
     def marcher(self, controls: object, schedule: object, stops: Array, outs: Array,
                 end_time: float) -> object | None:
@@ -274,11 +286,16 @@ class ColumnModel:
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
         tol, max_it = self.newton_tolerance(dt_eff), self.scene.numerics.max_newton
-        # Predictor: linear extrapolation of the last step (helps Newton along a moving front).
+        # Predictor: linear extrapolation of the last step (helps Newton along a moving front;
+        # BDF3: the quadratic through the last three, as its history point is cubic).
         guess_lam = lam_n
         if control.kind == "displacement":  # uniform compaction meeting the new ram position
             guess_lam = lam_n - (control.value - state["d"]) / g.length
-        if state["dt"] > 0 and "lam_prev" in state:
+        if (self.order == 3 and state["dt"] > 0 and state.get("dt_prev", 0.0) > 0.0
+                and "lam_prev2" in state and "u_prev2" in state):  # BDF3: quadratic
+            g0, g1, g2 = quadratic_extrapolation(dt, state["dt"], state["dt_prev"])
+            guess_lam = g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
+        elif state["dt"] > 0 and "lam_prev" in state:
             guess_lam = lam_n + (dt / state["dt"]) * (lam_n - state["lam_prev"])
         if not np.all((guess_lam > self.domain[0]) & (guess_lam < self.domain[1])):
             guess_lam = lam_n
@@ -360,12 +377,15 @@ class ColumnModel:
             new["u_w"] = u - self.slip * wall_sign(u, state["u_w"], self.slip)[0]
         if "lam_prev" in state:
             new["lam_prev2"] = state["lam_prev"]
+        if self.order == 3:
+            new.update(bdf3_history(state))
         return new
 
     def error_estimate(self, new: State, old: State, older: State | None) -> float:
         """Local time error of the step in λ over the nodes (``numerics.error_norm``: max or
         the weighted rms), by Milne's device (:mod:`phasefront.stepping.time_error`): backward
-        Euler from the last two states, BDF2 from the last three. 0 for the first step."""
+        Euler from the last two states, BDF2 from the last three, BDF3 from the last four.
+        0 for the first step."""
         if self.table is not None:
             return compiled.error_estimate(self, new, old, older)
         return step_error(new, old, older, "lam", self.order, self.scene.numerics.error_norm,

@@ -44,6 +44,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import SceneError
 from ..scenes.physics import excessive_shear_modulus, pressure_scale, unstressed_start
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
@@ -137,7 +138,11 @@ class PlaneModel:
         #: Interface width estimate δ = √(2κ/|min φ_s''|) (m), exact for the quartic at p_t.
         self.interface_width = float(np.sqrt(2 * self.mat.capillarity / max(
             self.penalty / penalty_factor, 1e-300)))
-        self.order = 2 if getattr(scene.numerics, "scheme", "euler") == "bdf2" else 1
+        scheme = getattr(scene.numerics, "scheme", "euler")
+        if scheme == "bdf3":
+            raise SceneError("numerics.scheme", "'bdf3' is implemented for the column only; "
+                             "the 2D models allow 'bdf2' or 'euler'")
+        self.order = 2 if scheme == "bdf2" else 1
         self.slip = float(scene.numerics.slip(self.mat.p_f > 0.0)) * H
         self.dofs = DofMap(self.mesh, self.geo, walls.ram, walls.bottom)
         self.n, self.ndof = self.dofs.n, self.dofs.ndof

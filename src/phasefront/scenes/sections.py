@@ -184,8 +184,10 @@ class Numerics:
                       "when numba is installed and the energy is built in; a Custom energy, "
                       "numpy code, runs on the numpy path)",
                       check=one_of("auto", "compiled", "numpy"))
-    scheme: str = key("bdf2", "time integration: bdf2 (variable-step, 2nd order) or euler "
-                      "(backward Euler, 1st order)", check=one_of("bdf2", "euler"))
+    scheme: str = key("bdf2", "time integration: bdf2 (variable-step, 2nd order), euler "
+                      "(backward Euler, 1st order) or bdf3 (variable-step, 3rd order; the "
+                      "column only: fewer steps at tight rtol)",
+                      check=one_of("bdf2", "euler", "bdf3"))
     rtol: float = key(2e-3, "local time-error tolerance on λ per step (in error_norm)",
                       check=positive)
     error_norm: str = key("max", "norm of the local time error over the nodes (2D: quadrature "

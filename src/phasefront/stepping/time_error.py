@@ -3,7 +3,9 @@
 Backward Euler: ``e = Δt/(Δt + Δt_n) |y − y_pred|`` with ``y_pred`` the linear extrapolation
 of the last two states; BDF2: ``e = (2/11) |y − y_pred|`` with the quadratic extrapolation of
 the last three (the ratio of BDF2's error constant 2/9 to that of the extrapolation, 1, plus
-its own). Both are compatible with the driver's step-size exponent ``1/(order + 1)``.
+its own); BDF3 (the column's ``numerics.scheme = "bdf3"``): ``e = (3/25) |y − y_pred|`` with
+the cubic extrapolation of the last four (error constant 3/22). All are compatible with the
+driver's step-size exponent ``1/(order + 1)``.
 
 The pointwise error is reduced to one number by ``numerics.error_norm``:
 
@@ -31,13 +33,27 @@ ERROR_NORMS = ("max", "rms")
 
 def milne_error(y: FloatArray, t: float, y0: FloatArray, t0: float, y1: FloatArray,
                 dt0: float, y2: FloatArray | None = None,
-                dt1: float | None = None) -> FloatArray:
+                dt1: float | None = None, y3: FloatArray | None = None,
+                dt2: float | None = None) -> FloatArray:
     """Pointwise local error of the step from ``t0`` to ``t`` (units of ``y``).
 
     ``y`` the new value at ``t``; ``y0`` at ``t0``, ``y1`` at ``t0 − dt0``, ``y2`` at
-    ``t0 − dt0 − dt1``. Without ``y2`` / ``dt1``: the backward-Euler estimate; with them:
-    BDF2's (see the module docstring).
+    ``t0 − dt0 − dt1``, ``y3`` at ``t0 − dt0 − dt1 − dt2``. Without ``y2`` / ``dt1``: the
+    backward-Euler estimate; with them: BDF2's; with ``y3`` / ``dt2`` too: BDF3's (see the
+    module docstring).
     """
+    if (y3 is not None and dt2 is not None and dt2 > 0.0 and y2 is not None
+            and dt1 is not None and dt1 > 0.0):
+        t1 = t0 - dt0
+        t2 = t1 - dt1
+        t3 = t2 - dt2
+        # the cubic's Lagrange weights sum to 1: written on the increments from y0, which
+        # cancel less (its weights are ~4, −6, 4, −1 at constant steps)
+        k1 = (t - t0) * (t - t2) * (t - t3) / ((t1 - t0) * (t1 - t2) * (t1 - t3))
+        k2 = (t - t0) * (t - t1) * (t - t3) / ((t2 - t0) * (t2 - t1) * (t2 - t3))
+        k3 = (t - t0) * (t - t1) * (t - t2) / ((t3 - t0) * (t3 - t1) * (t3 - t2))
+        return 3.0 / 25.0 * np.abs((y - y0) - (k1 * (y1 - y0) + k2 * (y2 - y0)
+                                               + k3 * (y3 - y0)))
     if y2 is not None and dt1 is not None and dt1 > 0.0:
         tm = t0 - dt0
         tmm = tm - dt1
@@ -63,14 +79,18 @@ def reduce_error(e: FloatArray, norm: str, weights: FloatArray) -> float:
 def step_error(new: State, old: State, older: State | None, key: str, order: int, norm: str,
                weights: FloatArray) -> float:
     """The local error of the accepted step ``old → new`` in the field ``state[key]``, reduced
-    by ``norm`` with ``weights``: BDF2's estimate (``order`` 2) when ``old`` carries
-    ``key_prev2`` and ``older`` a step, else backward Euler's from ``key_prev``; 0 for the first
-    step."""
-    prev, prev2 = f"{key}_prev", f"{key}_prev2"
+    by ``norm`` with ``weights``: BDF3's estimate (``order`` 3) when ``old`` carries
+    ``key_prev3`` and ``older`` its step and ``dt_prev``, BDF2's (``order`` ≥ 2) when ``old``
+    carries ``key_prev2`` and ``older`` a step, else backward Euler's from ``key_prev``; 0 for
+    the first step."""
+    prev, prev2, prev3 = f"{key}_prev", f"{key}_prev2", f"{key}_prev3"
     if old.get("dt", 0.0) <= 0.0 or prev not in old:
         return 0.0
     dt1 = older.get("dt", 0.0) if older is not None else 0.0
-    bdf2 = order == 2 and prev2 in old and dt1 > 0.0
+    bdf2 = order >= 2 and prev2 in old and dt1 > 0.0
+    dt2 = older.get("dt_prev", 0.0) if (older is not None and bdf2 and order == 3
+                                        and prev3 in old) else 0.0
     e = milne_error(new[key], new["t"], old[key], old["t"], old[prev], old["dt"],
-                    old[prev2] if bdf2 else None, dt1 if bdf2 else None)
+                    old[prev2] if bdf2 else None, dt1 if bdf2 else None,
+                    old[prev3] if dt2 > 0.0 else None, dt2 if dt2 > 0.0 else None)
     return reduce_error(e, norm, weights)
