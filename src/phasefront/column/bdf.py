@@ -3,8 +3,10 @@ coefficients and the extra history a BDF3 state carries.
 
 BDF3 writes the rate at ``t = t_n + Δt`` as the derivative of the cubic through
 ``(t, λ), (t_n, λ_n), (t_{n−1}, λ_{n−1}), (t_{n−2}, λ_{n−2})``:
-``λ_t ≈ c₀λ + c₁λ_n + c₂λ_{n−1} + c₃λ_{n−2}`` — third order in ``Δt``, zero-stable for the
-moderate step ratios the driver takes (growth ≤ 2 per step). Its states carry ``dt_prev``
+``λ_t ≈ c₀λ + c₁λ_n + c₂λ_{n−1} + c₃λ_{n−2}`` — third order in ``Δt``; variable-step BDF3
+is stable when (almost) all adjacent step ratios are below 2.553 (Z. Li, H.-l. Liao,
+"Stability of variable-step BDF2 and BDF3 methods", arXiv:2201.00527), and the driver grows
+``Δt`` by at most 2 per step. Its states carry ``dt_prev``
 (``Δt_{n−1}``), ``u_prev2`` and ``lam_prev3`` besides BDF2's ``lam_prev``, ``lam_prev2``,
 ``u_prev``; the error estimate is Milne's with the cubic extrapolation
 (:func:`phasefront.stepping.time_error.milne_error`).
