@@ -88,7 +88,8 @@ def summary_table(quick: bool) -> str:
                     f"equal or better plateau error | {_f(bp.get('min_ratio'), '.2f')}× … "
                     f"{_f(bp.get('max_ratio'), '.2f')}× over {len(levels)} error levels; at "
                     f"{_f(tight['error'], '.1e')}: {tight['best_peer']} {_f(tight['peer_runtime'], '.2f')} s "
-                    f"vs phasefront {tight['pf']} {_f(tight['pf_runtime'], '.2f')} s | ≥ 20× |")
+                    f"vs phasefront {tight['pf']} {_f(tight['pf_runtime'], '.2f')} s | "
+                    f"{'≥ 20×' if 1 / delta > 100 else '≥ 10×'} (issue 13) |")
             ag = sc.get("agreement", {})
             if "relative_difference" in ag:
                 lines.append(f"| same scene, phasefront vs solve_ivp plateau ({ag['elements']} "
@@ -100,7 +101,8 @@ def summary_table(quick: bool) -> str:
                 lines.append(f"| frictionless column, δ = L/{1 / delta:.0f}: phasefront best "
                              f"plateau error | {_f(b['err_tw'], '.1e')} (vs travelling wave; "
                              f"{_f(b['err_formula'], '.1e')} vs p_t + ηvI/[λ]²), front speed "
-                             f"{_f(b['err_front_speed'], '.1e')}, {b['n']} el., "
+                             f"{_f(b['err_front_speed'], '.1e')}, {b['n']} el. "
+                             f"{b.get('scheme', 'bdf2')}, "
                              f"{_f(b['runtime'], '.2f')} s | – |")
     if col and "scaling" in col:
         s = col["scaling"]
