@@ -61,3 +61,12 @@ def test_the_2d_models_refuse_bdf3() -> None:
 def test_scene_lists_bdf3() -> None:
     with pytest.raises(SceneError, match="numerics.scheme.*'bdf3'"):
         pf.Scene.from_dict({"numerics": {"scheme": "bdf4"}})
+
+
+def test_the_hermite_reference_column_refuses_bdf3() -> None:
+    from phasefront.column.hermite import HermiteColumnModel
+
+    scene = pf.Scene.from_dict({"geometry": {"height": 0.1, "elements": 20},
+                                "initial": {"state": "maxwell"}, "numerics": {"scheme": "bdf3"}})
+    with pytest.raises(SceneError, match="numerics.scheme.*P1 column"):
+        HermiteColumnModel(scene)

@@ -233,6 +233,9 @@ class HermiteColumnModel(ColumnModel):
             raise SceneError("walls.friction", "the Hermite displacement model solves "
                              "frictionless columns only; set walls.friction = 0 or use "
                              "ColumnModel")
+        if self.order == 3:
+            raise SceneError("numerics.scheme", "the Hermite displacement model integrates "
+                             "with 'bdf2' or 'euler' ('bdf3' is the P1 column's)")
         self.fe = HermiteColumn(self.grid.length, self.grid.elements, self.intorder)
         shift_q = self.fe.to_quadrature(self.shift) if self.shift is not None else None
         self.qlaw = LocalLaw(self.stored, shift_q, self.eta, self.p_f,
