@@ -4,6 +4,8 @@ numbers, and the 2D models refuse the scheme with a clear error."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -68,5 +70,6 @@ def test_the_hermite_reference_column_refuses_bdf3() -> None:
 
     scene = pf.Scene.from_dict({"geometry": {"height": 0.1, "elements": 20},
                                 "initial": {"state": "maxwell"}, "numerics": {"scheme": "bdf3"}})
-    with pytest.raises(SceneError, match="numerics.scheme.*P1 column"):
+    with warnings.catch_warnings(), pytest.raises(SceneError, match="numerics.scheme.*P1 column"):
+        warnings.simplefilter("ignore", UserWarning)  # a coarse mesh's resolution warning
         HermiteColumnModel(scene)
