@@ -45,11 +45,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SceneError
-from ..scenes.physics import excessive_shear_modulus, pressure_scale, unstressed_start
+from ..scenes.physics import pressure_scale
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from . import fused
 from .assembly import Assembler, AssemblyResult
+from .checks import check_physics
 from .budget import step_budget
 from .dofs import DofMap, build_mesh
 from .failure import describe_failure
@@ -61,7 +62,7 @@ from .linear_solver import LinearSolver, make_solver
 from .mesh import PlaneMesh
 from .newton import NewtonSolver, StepProfile
 from .outputs import Reporter
-from .phases import MaxwellData, critical_shear_modulus, maxwell_data, nonconvexity
+from .phases import MaxwellData, maxwell_data, nonconvexity
 
 __all__ = ["PlaneModel", "build_plane_model", "StepProfile"]
 
@@ -213,50 +214,8 @@ class PlaneModel:
         warnings.warn(message, stacklevel=4)
 
     def _check_physics(self, stored: Any) -> None:
-        """Warn when ``material.shear_modulus`` makes the volumetric energy ``φ_s − W_s^uni``
-        nonconvex outside the transformation range (:func:`.phases.critical_shear_modulus`),
-        when a relaxed start is not stress-free
-        (:func:`phasefront.scenes.physics.unstressed_start`), when nothing nucleates a front, without capillarity, or when ``h > δ/4`` (physics.md
-        §4)."""
-        mat = self.scene.material
-        #: Largest G the volumetric energy allows (Pa) and the stretch that limits it.
-        self.shear_limit = critical_shear_modulus(stored, self.axisymmetric, self.maxwell)
-        if float(mat.shear_modulus) > self.shear_limit[0]:
-            text = excessive_shear_modulus(self.scene)
-            if text is not None:
-                self._warn(text)
-        relaxed = unstressed_start(self.scene)
-        if relaxed is not None:
-            self._warn(relaxed)
-        #: Interface width δ = [λ] √(κ/(2 max ΔW)) of the uniaxial energy φ (m); 0 if convex.
-        self.delta = 0.0
-        if self.maxwell.lam_L is None:
-            return  # a convex φ is a legitimate choice (Janssen compaction): no warning
-        from ..scenes.physics import missing_nucleation_site
-
-        uniform = missing_nucleation_site(self.scene)
-        if uniform is not None:
-            self._warn(uniform)
-        if mat.capillarity == 0.0:
-            self._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
-                       "pressure, not at the transformation pressure p_t (physics.md §4)")
-            return
-        from ..column.model import interface_width
-
-        self.delta = interface_width(self.energy, self.maxwell, float(mat.capillarity))
-        # The front is shallow (its normal along the height): what resolves it is the elements'
-        # extent across it, their height — not their longest side (an anisotropic mesh with
-        # wide, flat elements resolves it too).
-        h = self.mesh.h_vertical
-        band = getattr(self.scene.geometry, "front_band", None)
-        if band is not None:  # front-following rows: what crosses the front is the band
-            h = float(band)
-        if h > 0.25 * self.delta:
-            n_need = int(np.ceil(4 * self.mesh.height / self.delta))
-            self._warn(f"geometry.elements: the interface (width δ = {self.delta:.3g} m) is "
-                       f"under-resolved by the element height h = {h:.3g} m > δ/4 across the "
-                       "front; fronts may be pinned or slowed "
-                       f"(physics.md §4) — use at least {n_need} elements along the height")
+        """The scene's physics warnings and ``shear_limit``, ``delta`` (:mod:`.checks`)."""
+        check_physics(self, stored)
 
     def default_stroke(self) -> float:
         """Ram travel that transforms the whole height plus a margin (m); 10 % of the height

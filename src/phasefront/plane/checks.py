@@ -1,0 +1,66 @@
+"""The 2D model's physics checks at construction: warnings a user must see before a run.
+
+Each names the scene key and what to change (physics.md §4, §9): a shear modulus that makes the
+volumetric energy ``φ_s − W_s^uni`` nonconvex outside the transformation, a relaxed start that is
+not stress-free, a scene with nothing to nucleate a front, no capillarity, and an interface
+under-resolved across the front (element height ``h > δ/4``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..scenes.physics import excessive_shear_modulus, unstressed_start
+from .phases import critical_shear_modulus
+
+__all__ = ["check_physics"]
+
+
+def check_physics(model: Any, stored: Any) -> None:
+    """Warn (``model._warn``) when ``material.shear_modulus`` makes the volumetric energy
+    ``φ_s − W_s^uni`` nonconvex outside the transformation range
+    (:func:`.phases.critical_shear_modulus`), when a relaxed start is not stress-free
+    (:func:`phasefront.scenes.physics.unstressed_start`), when nothing nucleates a front,
+    without capillarity, or when ``h > δ/4`` (physics.md §4); sets ``model.shear_limit`` and
+    ``model.delta``."""
+    mat = model.scene.material
+    #: Largest G the volumetric energy allows (Pa) and the stretch that limits it.
+    model.shear_limit = critical_shear_modulus(stored, model.axisymmetric, model.maxwell)
+    if float(mat.shear_modulus) > model.shear_limit[0]:
+        text = excessive_shear_modulus(model.scene)
+        if text is not None:
+            model._warn(text)
+    relaxed = unstressed_start(model.scene)
+    if relaxed is not None:
+        model._warn(relaxed)
+    #: Interface width δ = [λ] √(κ/(2 max ΔW)) of the uniaxial energy φ (m); 0 if convex.
+    model.delta = 0.0
+    if model.maxwell.lam_L is None:
+        return  # a convex φ is a legitimate choice (Janssen compaction): no warning
+    from ..scenes.physics import missing_nucleation_site
+
+    uniform = missing_nucleation_site(model.scene)
+    if uniform is not None:
+        model._warn(uniform)
+    if mat.capillarity == 0.0:
+        model._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
+                    "pressure, not at the transformation pressure p_t (physics.md §4)")
+        return
+    from ..column.model import interface_width
+
+    model.delta = interface_width(model.energy, model.maxwell, float(mat.capillarity))
+    # The front is shallow (its normal along the height): what resolves it is the elements'
+    # extent across it, their height — not their longest side (an anisotropic mesh with
+    # wide, flat elements resolves it too).
+    h = model.mesh.h_vertical
+    band = getattr(model.scene.geometry, "front_band", None)
+    if band is not None:  # front-following rows: what crosses the front is the band
+        h = float(band)
+    if h > 0.25 * model.delta:
+        n_need = int(np.ceil(4 * model.mesh.height / model.delta))
+        model._warn(f"geometry.elements: the interface (width δ = {model.delta:.3g} m) is "
+                    f"under-resolved by the element height h = {h:.3g} m > δ/4 across the "
+                    "front; fronts may be pinned or slowed "
+                    f"(physics.md §4) — use at least {n_need} elements along the height")
