@@ -17,7 +17,7 @@ import numpy as np
 
 from ._energy_kernel import energy_derivs, rounded_clip_point, stress_point
 
-__all__ = ["janssen_newton", "band_solve"]
+__all__ = ["janssen_newton", "band_solve", "band_lu_solve"]
 
 KL, KU = 4, 3
 W = 2 * KL + KU + 1  # band row width with the fill-in of partial pivoting
@@ -25,120 +25,146 @@ _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
 
 @numba.njit(**_NJ, inline="always")
-def _eliminate(a: Any, o: int, l: float, c1: float, c2: float, c3: float, c4: float, c5: float,
-               c6: float, c7: float) -> None:
-    """Row update ``a[o + j] −= l c_j`` over the fill width; ``a[o]`` (the eliminated entry) ← 0."""
-    a[o] = 0.0
-    a[o + 1] -= l * c1
-    a[o + 2] -= l * c2
-    a[o + 3] -= l * c3
-    a[o + 4] -= l * c4
-    a[o + 5] -= l * c5
-    a[o + 6] -= l * c6
-    a[o + 7] -= l * c7
+def _eliminate(a: Any, o: int, l: float, kb: int, cols: Any, k: int, c: int) -> None:
+    """Row update ``a[o + j] −= l a[kb + j]`` over the pivot row's ``c`` nonzero offsets ``j``
+    (``cols[k, 1:c + 1]``, increasing)."""
+    for t in range(1, c + 1):
+        j = cols[k, t]
+        a[o + j] -= l * a[kb + j]
+
+
+@numba.njit(**_NJ, inline="always")
+def _swap(a: Any, b: Any, kb: int, pb: int, k: int, q: int) -> None:
+    """Exchange the pivot row (from column ``k`` on, at ``pb``) with row ``k`` (at ``kb``)."""
+    for j in range(KU + KL + 1):
+        t = a[kb + j]
+        a[kb + j] = a[pb + j]
+        a[pb + j] = t
+    t = b[k]
+    b[k] = b[k + q]
+    b[k + q] = t
+
+
+@numba.njit(**_NJ, inline="always")
+def _pattern(a: Any, kb: int, cols: Any, k: int) -> int:
+    """The nonzero offsets ``j = 1 … KU + KL`` of the pivot row ``k`` into ``cols[k, 1:]``,
+    their number into ``cols[k, 0]``; returns it."""
+    c = 0
+    for j in range(1, KU + KL + 1):
+        if a[kb + j] != 0.0:
+            c += 1
+            cols[k, c] = j
+    cols[k, 0] = c
+    return c
 
 
 @numba.njit(**_NJ)
-def band_solve(A: Any, b: Any) -> bool:
+def band_lu_solve(A: Any, b: Any, cols: Any) -> bool:
     """Solve ``A x = b`` in place (``b`` ← ``x``); ``A[i, j − i + KL]`` holds row ``i``
     (columns ``i − KL … i + KU + KL``, C-contiguous, entries past column ``n − 1`` zero),
-    overwritten by the factors. Gaussian elimination with partial pivoting (LAPACK ``gbsv``'s
-    pivot choice: the first largest ``|a|`` of the column).
+    overwritten (its sub-diagonal part is left undefined); ``cols`` an ``(n, KU + KL + 1)``
+    int64 work array. Gaussian elimination with partial pivoting (LAPACK ``gbsv``'s pivot choice:
+    the first largest ``|a|`` of the column). False if singular.
 
-    Every row update runs over the full fill width ``KU + KL`` with fixed bounds, the pivot row
-    held in registers (no per-row bookkeeping of the last nonzero, no test for a zero
-    multiplier): the extra terms are exact zeros (``a − l·0 = a``), so the factors and the
-    solution are the same to the last bit as when skipping them. Away from the last ``KL`` rows
-    the pivot search and the ``KL`` row updates are unrolled. False if singular.
-
-    The cost is the dependency chain from one column (row) to the next, not the flops. Shorter
-    chains (multipliers ``a_rk / a_kk``, a stored ``1/u_ii``, rows summed from the far end)
-    make the Newton iteration 1.2x faster but change the solution by rounding, and the step
-    controller
-    amplifies that: ``dt`` of the kernel-agreement scenes then moves by up to 8e-12 relative,
-    over the test's 1e-12 — so the operation order is kept (bit-identical iterates)."""
+    The operations on nonzero entries, and their order, are those of the dense-band
+    elimination (every row update over the full fill width), so the factors and the solution
+    are the same to the last bit; what is skipped are the updates with an exact zero
+    multiplier or pivot-row entry (``a − l·0 = a``; an infinite or NaN entry still spreads to
+    the solution, which is then reported non-finite by the caller, as before). The Jacobian of
+    the 3-field step has at most two nonzeros right of the diagonal in each row of ``U`` and
+    one or two nonzero multipliers per column, so this does a fifth of the dense updates; the
+    back substitution runs over the nonzero offsets recorded during the elimination
+    (``cols``). Away from the last ``KL`` rows the pivot column is held in registers: the
+    reciprocal of the pivot and the multipliers are formed from them while the rows are
+    exchanged (the same values). Shorter dependency chains than this (multipliers
+    ``a_rk / a_kk``, a stored ``1/u_ii``, sums from the far end) would change the solution by
+    rounding, and the step controller amplifies that (``dt`` of the kernel-agreement scenes
+    moves by up to 8e-12 relative), so the operation order is kept."""
     n = b.shape[0]
     a = A.ravel()  # a view: row i, column j at a[i W + j − i + KL]
     s = W - 1      # step from (r, column k) to (r + 1, column k)
     for k in range(n):
         kb = k * W + KL  # the diagonal entry of row k
-        inner = k + KL < n
-        if inner:
-            best = abs(a[kb])
+        if k + KL < n:
+            v0, v1, v2, v3 = a[kb], a[kb + s], a[kb + 2 * s], a[kb + 3 * s]
+            v4 = a[kb + 4 * s]
+            best = abs(v0)
             q = 0
-            v = abs(a[kb + s])
-            if v > best:
-                best = v
-                q = 1
-            v = abs(a[kb + 2 * s])
-            if v > best:
-                best = v
-                q = 2
-            v = abs(a[kb + 3 * s])
-            if v > best:
-                best = v
-                q = 3
-            v = abs(a[kb + 4 * s])
-            if v > best:
-                best = v
-                q = 4
+            pv = v0
+            x = abs(v1)
+            if x > best:
+                best, q, pv = x, 1, v1
+            x = abs(v2)
+            if x > best:
+                best, q, pv = x, 2, v2
+            x = abs(v3)
+            if x > best:
+                best, q, pv = x, 3, v3
+            x = abs(v4)
+            if x > best:
+                best, q, pv = x, 4, v4
+            if best == 0.0 or not math.isfinite(best):
+                return False
+            inv = 1.0 / pv
+            # the pivot column below the diagonal after the exchange
+            w1 = v0 if q == 1 else v1
+            w2 = v0 if q == 2 else v2
+            w3 = v0 if q == 3 else v3
+            w4 = v0 if q == 4 else v4
+            if q != 0:
+                _swap(a, b, kb, kb + q * s, k, q)
+            bk = b[k]
+            c = _pattern(a, kb, cols, k)
+            if w1 != 0.0:
+                l = w1 * inv
+                _eliminate(a, kb + s, l, kb, cols, k, c)
+                b[k + 1] -= l * bk
+            if w2 != 0.0:
+                l = w2 * inv
+                _eliminate(a, kb + 2 * s, l, kb, cols, k, c)
+                b[k + 2] -= l * bk
+            if w3 != 0.0:
+                l = w3 * inv
+                _eliminate(a, kb + 3 * s, l, kb, cols, k, c)
+                b[k + 3] -= l * bk
+            if w4 != 0.0:
+                l = w4 * inv
+                _eliminate(a, kb + 4 * s, l, kb, cols, k, c)
+                b[k + 4] -= l * bk
         else:
             best = abs(a[kb])
             q = 0
             for r in range(1, n - k):
-                v = abs(a[kb + r * s])
-                if v > best:
-                    best = v
-                    q = r
-        if best == 0.0 or not math.isfinite(best):
-            return False
-        if q != 0:
-            pb = kb + q * s  # row k + q from column k on
-            for j in range(KU + KL + 1):
-                t = a[kb + j]
-                a[kb + j] = a[pb + j]
-                a[pb + j] = t
-            t = b[k]
-            b[k] = b[k + q]
-            b[k + q] = t
-        inv = 1.0 / a[kb]
-        c1, c2, c3, c4 = a[kb + 1], a[kb + 2], a[kb + 3], a[kb + 4]
-        c5, c6, c7 = a[kb + 5], a[kb + 6], a[kb + 7]
-        bk = b[k]
-        if inner:
-            l1 = a[kb + s] * inv
-            l2 = a[kb + 2 * s] * inv
-            l3 = a[kb + 3 * s] * inv
-            l4 = a[kb + 4 * s] * inv
-            _eliminate(a, kb + s, l1, c1, c2, c3, c4, c5, c6, c7)
-            _eliminate(a, kb + 2 * s, l2, c1, c2, c3, c4, c5, c6, c7)
-            _eliminate(a, kb + 3 * s, l3, c1, c2, c3, c4, c5, c6, c7)
-            _eliminate(a, kb + 4 * s, l4, c1, c2, c3, c4, c5, c6, c7)
-            b[k + 1] -= l1 * bk
-            b[k + 2] -= l2 * bk
-            b[k + 3] -= l3 * bk
-            b[k + 4] -= l4 * bk
-        else:
+                x = abs(a[kb + r * s])
+                if x > best:
+                    best, q = x, r
+            if best == 0.0 or not math.isfinite(best):
+                return False
+            if q != 0:
+                _swap(a, b, kb, kb + q * s, k, q)
+            inv = 1.0 / a[kb]
+            bk = b[k]
+            c = _pattern(a, kb, cols, k)
             for r in range(1, n - k):
-                l = a[kb + r * s] * inv
-                _eliminate(a, kb + r * s, l, c1, c2, c3, c4, c5, c6, c7)
-                b[k + r] -= l * bk
+                ar = a[kb + r * s]
+                if ar != 0.0:
+                    l = ar * inv
+                    _eliminate(a, kb + r * s, l, kb, cols, k, c)
+                    b[k + r] -= l * bk
     for i in range(n - 1, -1, -1):
         acc = b[i]
         ib = i * W + KL
-        if i + KU + KL < n:
-            acc -= a[ib + 1] * b[i + 1]
-            acc -= a[ib + 2] * b[i + 2]
-            acc -= a[ib + 3] * b[i + 3]
-            acc -= a[ib + 4] * b[i + 4]
-            acc -= a[ib + 5] * b[i + 5]
-            acc -= a[ib + 6] * b[i + 6]
-            acc -= a[ib + 7] * b[i + 7]
-        else:
-            for j in range(1, n - i):
-                acc -= a[ib + j] * b[i + j]
+        for t in range(1, cols[i, 0] + 1):
+            j = cols[i, t]
+            acc -= a[ib + j] * b[i + j]
         b[i] = acc / a[ib]
     return True
+
+
+@numba.njit(**_NJ)
+def band_solve(A: Any, b: Any) -> bool:
+    """:func:`band_lu_solve` with its work array allocated here."""
+    return band_lu_solve(A, b, np.empty((b.shape[0], KU + KL + 1), dtype=np.int64))
 
 
 @numba.njit(**_NJ, inline="always")
@@ -216,7 +242,7 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
 
 @numba.njit(**_NJ)
 def _direction(z: Any, n: int, m: Any, kd: Any, fp: Any, disp: bool, F: Any, ds: Any, sg: Any,
-               dsg: Any, pp: Any, dpp: Any, A: Any, dz: Any) -> bool:
+               dsg: Any, pp: Any, dpp: Any, A: Any, dz: Any, cols: Any) -> bool:
     """Newton step: assemble the band Jacobian of the unscaled equations, solve ``J dz = −F``."""
     h, kappa, p_scale, c = fp[0], fp[1], fp[6], fp[11]
     ch2 = 0.5 * c * h
@@ -255,7 +281,7 @@ def _direction(z: Any, n: int, m: Any, kd: Any, fp: Any, disp: bool, F: Any, ds:
         dz[row] = -F[row]
     A[size - 1, KL] = 1.0
     dz[size - 1] = -F[size - 1]
-    if not band_solve(A, dz):
+    if not band_lu_solve(A, dz, cols):
         return False
     for k in range(size):
         if not math.isfinite(dz[k]):
@@ -291,6 +317,7 @@ def janssen_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: Any, l
     pts = [np.empty((6, n)) for _ in range(3)]  # ds, sg, dsg, pp, dpp per point
     e0, e1, e2, lam = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     A = np.empty((size, W))
+    cols = np.empty((size, KU + KL + 1), dtype=np.int64)
     dz = np.empty(size)
     dz2 = np.empty(size)
     trial = np.empty(size)
@@ -312,7 +339,7 @@ def janssen_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: Any, l
             return 0, it - 1, rmax
         P = pts[cur]
         if not _direction(z, n, m, kd, fp, disp, bufs[cur], P[0], P[1], P[2], P[3], P[4], A,
-                          dz):
+                          dz, cols):
             out[:] = z
             return 3, it, rmax
         alpha = 1.0
@@ -333,7 +360,7 @@ def janssen_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: Any, l
                         # watchdog: a full step that first raises |r| is accepted if one more
                         # full step then lowers it
                         if _direction(trial, n, m, kd, fp, disp, bufs[tri], Q[0], Q[1], Q[2],
-                                      Q[3], Q[4], A, dz2):
+                                      Q[3], Q[4], A, dz2, cols):
                             for k in range(size):
                                 trial2[k] = trial[k] + dz2[k]
                             if _admissible(trial2, n, lo, hi):
