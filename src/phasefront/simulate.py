@@ -80,6 +80,12 @@ def _note_fast2d() -> None:
         log.warning(note)
 
 
+try:  # signal.signal without its enum conversions (3 µs instead of 20 for the four calls)
+    from _signal import signal as _set_handler
+except ImportError:  # pragma: no cover - not CPython
+    _set_handler = signal.signal
+
+
 @contextlib.contextmanager
 def _interruptible() -> Iterator[list[bool]]:
     """Turn SIGINT/SIGTERM into a flag the loop checks between steps (main thread only).
@@ -99,12 +105,12 @@ def _interruptible() -> Iterator[list[bool]]:
         log.warning("signal %d: finishing the current step, then writing everything "
                     "(send it again to abort at once)", signum)
 
-    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    old = {s: _set_handler(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield flag
     finally:
         for s, h in old.items():
-            signal.signal(s, h)
+            _set_handler(s, h)
 
 
 def _output_times(scene: Scene, end_time: float) -> np.ndarray:
@@ -217,11 +223,12 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
         except ImportError:
             pass
 
+    row0 = None
     if ds is None:
         assert state0 is not None
         ds = DriverState(state=state0, older=None, dt_next=controls.dt_initial)
         row0 = _row(model, ds, 0.0, 0)
-        history.add(row0)
+        history.add(dict(row0))
         history.flush()  # history.csv exists (a valid prefix) from the first step on
         snaps.take(state0)
         if vtk is not None:
@@ -230,7 +237,7 @@ def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: boo
     with _interruptible() as flag:
         ds, reason = drive(model, lambda t: ram.control(t), end_time, ram.breakpoints, out_times,
                            controls, trackers, ds, should_stop=lambda: flag[0], profile=profile,
-                           schedule=ram.schedule())
+                           schedule=ram.schedule(), row=row0)
     runtime = _time.perf_counter() - tic
     result = Result(scene=scene, history=history.arrays(), stop_reason=reason,
                     snapshots=snaps.snapshots, maxwell=getattr(model, "mx", None), runtime=runtime,

@@ -85,9 +85,29 @@ def _terms(energy: Energy, factor: float, out: list, splines: list) -> bool:
     return True
 
 
+_TABLES: dict[Any, EnergyTable | None] = {}
+
+
 def energy_table(energy: Energy) -> EnergyTable | None:
     """The term table of a built-in energy for the compiled kernels; ``None`` if some term is
-    not built in (e.g. :class:`~phasefront.energy.Custom`) or the energy is a batch."""
+    not built in (e.g. :class:`~phasefront.energy.Custom`) or the energy is a batch. Tables
+    are kept by the energy's parameter bits (:func:`phasefront.common_tangent.cache.
+    fingerprint`; the last 32), the kernels only read them."""
+    from ..common_tangent.cache import fingerprint
+
+    key = fingerprint(energy)
+    if key is not None and key in _TABLES:
+        return _TABLES[key]
+    table = _energy_table(energy)
+    if key is not None:
+        if len(_TABLES) >= 32:
+            _TABLES.pop(next(iter(_TABLES)), None)
+        _TABLES[key] = table
+    return table
+
+
+def _energy_table(energy: Energy) -> EnergyTable | None:
+    """:func:`energy_table` without the store."""
     terms: list = []
     splines: list = []
     if not _terms(energy, 1.0, terms, splines):

@@ -37,6 +37,8 @@ class ColumnMarch:
     ``stops`` the sorted breakpoints with the end time, ``outs`` the output times."""
 
     MAX_CUTS = 64
+    #: accepted steps per call at most (the rows buffer, reused, stays below malloc's mmap size)
+    MAX_ROWS = 512
 
     def __init__(self, model: Any, controls: StepControls, schedule: Any, stops: Array,
                  outs: Array, end_time: float) -> None:
@@ -72,6 +74,7 @@ class ColumnMarch:
         self.cuts = np.zeros((self.MAX_CUTS, 6))
         self.counts = np.zeros(2, dtype=np.int64)
         self.keys = self.kern.ROW_KEYS
+        self._rows = np.empty((0, len(self.keys)))
         self._state: dict | None = None
         self._older: dict | None = None
 
@@ -138,8 +141,11 @@ class ColumnMarch:
         iv[2:8] = (ds.step, ds.rejected, ds.failures, ds.newton_iterations, ds.output_index,
                    int(ds.just_rejected))
         self.fv[0] = ds.dt_next
+        budget = min(budget, self.MAX_ROWS)
         self.ip[12] = budget
-        rows = np.empty((budget, len(self.keys)))
+        rows = self._rows
+        if rows.shape[0] < budget:
+            rows = self._rows = np.empty((budget, len(self.keys)))
         m = self.model
         code = self.kern.march(self.L, self.U, self.P, self.LS, self.UW, self.S, iv, self.fv,
                                m._fused_fp, self.fj, self.ctl, self.ip, m.grid.weights, m._kd,

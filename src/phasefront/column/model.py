@@ -386,6 +386,13 @@ class ColumnModel:
                            self.stored_energy(lam), g.integral(lam), float(lam.min()),
                            float(lam.max()))
 
+    def snapshot_fields(self, state: State) -> dict[str, Array]:
+        """The snapshot of ``state`` (:class:`~phasefront.stepping.trackers.SnapshotTracker`):
+        copies of the nodes' ``X, λ, u, p`` and ``ρ = ρ0/λ``, the values of :meth:`frame`."""
+        lam = state["lam"]
+        return {"X": self.grid.X.copy(), "lam": np.array(lam), "u": np.array(state["u"]),
+                "p": np.array(state["p"]), "rho": self.scene.material.density / lam}
+
     def frame(self, state: State) -> Frame:
         g = self.grid
         lam = state["lam"]

@@ -1,25 +1,45 @@
-"""Memo of the Maxwell construction within one run: :func:`memo` as a context manager.
+"""Memo of the Maxwell construction: within one run (:func:`memo`) and across runs
+(:func:`recall` / :func:`keep`).
 
 :func:`phasefront.run` needs the same energy's Maxwell data in the scene checks, the pressure
-scale and the model (four constructions of ~6 ms each for one result). Inside ``with memo():``
-:func:`~.construct.maxwell` computes each ``(energy object, arguments)`` once and returns the
-same :class:`~.result.MaxwellResult` (frozen) — or raises the same error — on later calls.
-The memo keys on the energy's identity and holds a reference to it for the block, so no other
-object can take its id; it is per context (:mod:`contextvars`: threads do not share it), and
-nothing is kept after the block.
+scale and the model (four constructions of ~6 ms each for one result, ~0.25 ms for a convex
+energy that has none). Inside ``with memo():`` :func:`~.construct.maxwell` computes each
+``(energy object, arguments)`` once and returns the same :class:`~.result.MaxwellResult`
+(frozen) — or raises the same error — on later calls. The memo keys on the energy's identity
+and holds a reference to it for the block, so no other object can take its id; it is per
+context (:mod:`contextvars`: threads do not share it), and nothing is kept after the block.
+
+Across runs (a sweep, a benchmark repeating a scene), the last :data:`RECENT` constructions of
+built-in energies are kept by *value*: :func:`fingerprint` is the energy's type and the exact
+bits of its parameters (recursively through sums and scalings; a
+:class:`~phasefront.energy.Tabulated` by its samples), so an energy object with the same
+parameters — or the same object, unless its parameter arrays were changed in place — finds
+the construction again, bit for bit the same numbers (the construction is a deterministic
+function of the parameters). A :class:`~phasefront.energy.Custom` energy (user code) has no
+fingerprint and is never kept across runs. Only :func:`~.construct.maxwell` calls inside a
+:func:`memo` block use it; a direct ``pf.maxwell(energy)`` always constructs.
 """
 
 from __future__ import annotations
 
 import contextlib
+import threading
+from collections import OrderedDict
 from collections.abc import Iterator
 from contextvars import ContextVar
 from typing import Any
 
-__all__ = ["memo", "active"]
+import numpy as np
+
+__all__ = ["memo", "active", "fingerprint", "recall", "keep", "RECENT"]
 
 _MEMO: ContextVar[dict[Any, tuple[Any, Any, bool]] | None] = ContextVar("maxwell_memo",
                                                                         default=None)
+
+#: number of constructions kept across runs
+RECENT = 32
+_KEPT: OrderedDict[Any, tuple[Any, bool]] = OrderedDict()
+_LOCK = threading.Lock()
 
 
 @contextlib.contextmanager
@@ -40,3 +60,82 @@ def active() -> dict[Any, tuple[Any, Any, bool]] | None:
     """The memo of the enclosing :func:`memo` block: key → ``(energy, value or error,
     is_error)``; ``None`` outside one."""
     return _MEMO.get()
+
+
+def _value_key(v: Any, arrays: bool = False) -> Any:
+    """The exact bits of a numeric scalar parameter (of an array too with ``arrays``; a
+    dataclass energy with an array parameter is a batch, never kept), or ``None``."""
+    if type(v) is float or type(v) is int:
+        return float(v).hex()
+    a = np.asarray(v)
+    if a.dtype.kind not in "biuf" or (a.ndim and not arrays):
+        return None
+    return (a.dtype.str, a.shape, a.tobytes())
+
+
+_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _fields(t: type) -> tuple[str, ...] | None:
+    """The parameter names of a built-in dataclass energy type; ``None`` for another type."""
+    names = _FIELDS.get(t)
+    if names is None:
+        from dataclasses import fields
+
+        from ..energy import Quartic, TwoParabola
+        from ..energy.ring import BucklingRelaxation, FrictionWork, RingBuckling, RingTangent
+
+        for k in (RingTangent, BucklingRelaxation, FrictionWork, RingBuckling, Quartic,
+                  TwoParabola):
+            _FIELDS[k] = tuple(f.name for f in fields(k))
+        names = _FIELDS.get(t)
+    return names
+
+
+def fingerprint(energy: Any) -> Any:
+    """A hashable key of a built-in single energy's type and parameter bits; ``None`` for any
+    other energy (e.g. :class:`~phasefront.energy.Custom`, a batch)."""
+    from ..energy.base import Scaled, Sum
+    from ..energy.tabulated import Tabulated
+
+    t = type(energy)
+    names = _fields(t)
+    if names is not None:
+        items = []
+        for name in names:
+            value = getattr(energy, name)
+            key = _value_key(value) if value is not None else "none"
+            if key is None:
+                return None
+            items.append(key)
+        return (t.__qualname__, tuple(items))
+    if t is Sum:
+        parts = tuple(fingerprint(e) for e in energy.terms)
+        return None if any(p is None for p in parts) else ("sum", parts)
+    if t is Scaled:
+        base, factor = fingerprint(energy.base), _value_key(energy.factor)
+        return None if base is None or factor is None else ("scaled", base, factor)
+    if t is Tabulated:
+        return ("tabulated", _value_key(energy.lam, True), _value_key(energy.values, True))
+    return None
+
+
+def recall(key: Any) -> tuple[Any, bool] | None:
+    """The kept ``(value or error, is_error)`` of ``key`` (a fingerprint with the
+    construction's arguments), or ``None``."""
+    with _LOCK:
+        hit = _KEPT.get(key)
+        if hit is not None:
+            _KEPT.move_to_end(key)
+        return hit
+
+
+def keep(key: Any, value: Any, is_error: bool) -> None:
+    """Keep a construction (an error as its type and arguments) for later runs."""
+    if is_error:
+        value = (type(value), value.args)
+    with _LOCK:
+        _KEPT[key] = (value, is_error)
+        _KEPT.move_to_end(key)
+        while len(_KEPT) > RECENT:
+            _KEPT.popitem(last=False)

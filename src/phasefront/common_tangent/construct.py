@@ -16,6 +16,7 @@ NaN and ``converged`` with False.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Literal
 
 import numpy as np
@@ -209,7 +210,8 @@ def maxwell(energy: Energy, within: tuple[float, float] | None = None, *,
     :class:`~phasefront.energy.Quartic`); for a vectorised family all members are solved at
     once.
     Inside :func:`phasefront.common_tangent.cache.memo` (what :func:`phasefront.run` uses) each
-    energy object's construction is computed once.
+    energy object's construction is computed once, and a built-in energy's is found again in
+    later runs with the same parameters (:mod:`.cache`).
 
     Examples
     --------
@@ -228,10 +230,23 @@ def maxwell(energy: Energy, within: tuple[float, float] | None = None, *,
         return _maxwell(energy, within, samples, convex)
     hit = store.get(key)
     if hit is None:
-        try:
-            hit = (energy, _maxwell(energy, within, samples, convex), False)
-        except (NoTransformation, ValueError, ArithmeticError) as exc:
-            hit = (energy, exc, True)
+        fp = cache.fingerprint(energy)
+        kept_key = None if fp is None else (fp,) + key[1:]
+        kept = cache.recall(kept_key) if kept_key is not None else None
+        if kept is not None:  # an earlier run's construction of these parameters
+            value, is_error = kept
+            if is_error:
+                value = value[0](*value[1])
+            elif value.energy is not energy:
+                value = replace(value, energy=energy)
+            hit = (energy, value, is_error)
+        else:
+            try:
+                hit = (energy, _maxwell(energy, within, samples, convex), False)
+            except (NoTransformation, ValueError, ArithmeticError) as exc:
+                hit = (energy, exc, True)
+            if kept_key is not None:
+                cache.keep(kept_key, hit[1], hit[2])
         store[key] = hit
     if hit[2]:
         raise hit[1]

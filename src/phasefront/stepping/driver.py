@@ -148,7 +148,7 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
           trackers: Sequence[Tracker], ds: DriverState,
           should_stop: Callable[[], bool] = lambda: False,
           profile: dict[str, float] | None = None,
-          schedule: Any = None) -> tuple[DriverState, str]:
+          schedule: Any = None, row: dict[str, float] | None = None) -> tuple[DriverState, str]:
     """Run the loop from ``ds`` to ``end_time``; returns the final driver state and stop reason.
 
     ``output_times`` must be increasing; ``ds.output_index`` is the next one to hit. A fresh run
@@ -156,12 +156,14 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
     ram's piecewise-linear form behind ``control_at``
     (:class:`phasefront.loading.ram.Schedule`), if it has one; a model with a
     ``marcher(controls, schedule, stops, outs, end_time)`` that returns a march then runs the
-    loop in compiled chunks (:func:`_march_loop`), the same steps as :func:`_loop`.
+    loop in compiled chunks (:func:`_march_loop`), the same steps as :func:`_loop`. ``row``:
+    the history row of ``ds.state`` if the caller has it (the last row when no step is taken).
     """
     prof = profile if profile is not None else {}
     stops = np.unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
     outs = np.asarray(output_times, float)
-    row = _row(model, ds, 0.0, 0)
+    if row is None:
+        row = _row(model, ds, 0.0, 0)
     reason = ""
     make = getattr(model, "marcher", None)
     marcher = (make(controls, schedule, stops, outs, end_time)

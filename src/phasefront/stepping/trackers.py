@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import sys
 import time as _time
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -81,9 +82,17 @@ class HistoryTracker:
             self._last = _time.monotonic()
 
     def arrays(self) -> dict[str, np.ndarray]:
+        """The columns as float arrays (rows of one C-contiguous block; NaN where a row lacks
+        the key)."""
         keys = list(HISTORY_COLUMNS) + [k for k in (self.rows[0] if self.rows else {})
                                         if k not in HISTORY_COLUMNS]
-        return {k: np.array([r.get(k, np.nan) for r in self.rows], dtype=float) for k in keys}
+        if not self.rows:
+            return {k: np.array([], dtype=float) for k in keys}
+        nan = [np.nan] * len(keys)
+        flat = np.fromiter(chain.from_iterable(map(r.get, keys, nan) for r in self.rows),
+                           dtype=float, count=len(self.rows) * len(keys))
+        cols = np.ascontiguousarray(flat.reshape(len(self.rows), len(keys)).T)
+        return dict(zip(keys, cols))
 
 
 def _axial(u: np.ndarray) -> np.ndarray:
@@ -99,6 +108,10 @@ class SnapshotTracker:
         self.snapshots: list[Snapshot] = snapshots if snapshots is not None else []
 
     def take(self, state: dict[str, Any]) -> None:
+        fields = getattr(self.model, "snapshot_fields", None)
+        if fields is not None:  # the same arrays without building the frame
+            self.snapshots.append(Snapshot(float(state["t"]), fields(state)))
+            return
         fr = self.model.frame(state)
         pd = fr.point_data
         self.snapshots.append(Snapshot(float(state["t"]), {
