@@ -42,7 +42,7 @@ from .result import Result
 from .scenes import Scene
 from .scenes.physics import validate_physics
 from .scenes.record import record_scene
-from .stepping.driver import DriverState, StepControls, _row, drive
+from .stepping.driver import DriverState, StepControls, _row, drive, sorted_unique
 from .stepping.model import Model
 from .stepping.trackers import (CheckpointTracker, EventTracker, HistoryTracker, ProgressTracker,
                                 SnapshotTracker, VtkTracker, restore_payload, restore_snapshots)
@@ -117,7 +117,7 @@ def _output_times(scene: Scene, end_time: float) -> np.ndarray:
     every = scene.output.every or end_time / 50.0
     n = max(1, int(np.ceil(end_time / every - 1e-9)))
     times = np.minimum(np.arange(1, n + 1) * every, end_time)
-    return np.unique(times)
+    return sorted_unique(times)
 
 
 def run(scene: Scene | dict[str, Any], progress: bool | None = None, resume: bool = False,

@@ -302,26 +302,35 @@ def _admissible(z: Any, n: int, lo: float, hi: float) -> bool:
 
 
 @numba.njit(**_NJ)
+def newton_work(n: int) -> tuple[Any, Any, Any, Any, Any]:
+    """The work arrays of :func:`janssen_newton` for ``n`` nodes (allocated once per march
+    call): ``(V, Pw, E, A, cols)`` — ``V`` ``(10, 3n)``: the residual of the iterate and of two
+    trials (rows 0–2), the iterate, two trials, two directions, the initial guess and the
+    result (rows 3–9); ``Pw`` ``(3, 6, n)``: the Jacobian's pointwise data of each residual
+    row; ``E`` ``(4, n)``: ``φ, φ', φ''`` and ``λ`` of an evaluation; the band matrix ``A`` and
+    the solver's ``cols``."""
+    size = 3 * n
+    return (np.empty((10, size)), np.empty((3, 6, n)), np.empty((4, n)), np.empty((size, W)),
+            np.empty((size, KU + KL + 1), dtype=np.int64))
+
+
+@numba.njit(**_NJ)
 def janssen_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any,
                    lower: Any, u_w: Any, fp: Any, disp: bool, has_shift: bool, has_res: bool,
                    max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any,
-                   coefs: Any) -> tuple[int, int, float]:
+                   coefs: Any, work: Any) -> tuple[int, int, float]:
     """Newton solve from ``z0`` (interleaved λ, p, u), the last iterate into ``out``;
-    ``fp = [h, κ, η, Δt, p_f, w, p_scale, tol, λ_lo, λ_hi, control value, c, slip, ε]``.
+    ``fp = [h, κ, η, Δt, p_f, w, p_scale, tol, λ_lo, λ_hi, control value, c, slip, ε]``;
+    ``work`` of :func:`newton_work` (``z0`` and ``out`` may be its rows 8 and 9).
     Returns ``(reason code, iterations, max|r|)`` as the frictionless kernel."""
     n = m.shape[0]
     size = 3 * n
     tol, lo, hi = fp[7], fp[8], fp[9]
-    z = z0.copy()
-    bufs = [np.empty(size) for _ in range(3)]  # F of z, of the trial, of the watchdog trial
-    pts = [np.empty((6, n)) for _ in range(3)]  # ds, sg, dsg, pp, dpp per point
-    e0, e1, e2, lam = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    A = np.empty((size, W))
-    cols = np.empty((size, KU + KL + 1), dtype=np.int64)
-    dz = np.empty(size)
-    dz2 = np.empty(size)
-    trial = np.empty(size)
-    trial2 = np.empty(size)
+    V, pts, E, A, cols = work
+    bufs = V  # F of z, of the trial, of the watchdog trial: rows cur, tri, tri2
+    z, trial, trial2, dz, dz2 = V[3], V[4], V[5], V[6], V[7]
+    z[:] = z0
+    e0, e1, e2, lam = E[0], E[1], E[2], E[3]
     cur, tri, tri2 = 0, 1, 2
     if not _admissible(z, n, lo, hi):
         out[:] = z

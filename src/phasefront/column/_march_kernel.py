@@ -26,7 +26,7 @@ import numpy as np
 
 from ._energy_kernel import energy_arrays
 from ._frictionless_kernel import NWORK, ROW_E0, ROW_E1, ROW_E2, fused_step
-from ._janssen_kernel import janssen_newton
+from ._janssen_kernel import janssen_newton, newton_work
 from ._step_kernel import (advance, diagnostics_from, milne, spinodal_from, spinodal_offdiagonal,
                            step_setup)
 
@@ -81,13 +81,14 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
                  lam_s: Any, has_res: bool, window: bool, lam_H: float, lam_L: float,
                  shift: Any, has_shift: bool, u_w: Any, m: Any, kd: Any, fp: Any, fj: Any,
                  max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any, coefs: Any,
-                 lam: Any, p: Any, u: Any, lam_s_new: Any, u_w_new: Any, res: Any) -> int:
+                 lam: Any, p: Any, u: Any, lam_s_new: Any, u_w_new: Any, res: Any,
+                 work: Any) -> int:
     """One step with wall friction as :meth:`.model.ColumnModel.step` takes it on the compiled
     path (history point, tolerance, predictor, Newton with its retry from the old state,
     :func:`._step_kernel.advance`). ``fp`` as :func:`._frictionless_kernel.fused_step`'s,
     ``fj = [c, slip, ε_push, 2.0]``. Writes ``λ, p, u, λ_s, u_w`` and ``res = [P, d, viscous,
     resistance, iterations, max|r|, Δt*, wall]``; returns the reason code (0, or 6: not
-    finite)."""
+    finite). ``work``: :func:`._janssen_kernel.newton_work` of ``N``."""
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
@@ -98,8 +99,8 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
     fpj[0], fpj[1], fpj[2], fpj[3], fpj[4], fpj[5], fpj[6] = h, kappa, eta, dt_eff, p_f, w, p_scale
     fpj[7], fpj[8], fpj[9], fpj[10] = tol, lo, hi, cval
     fpj[11], fpj[12], fpj[13] = fj[0], fj[1], fj[2]
-    z0 = np.empty(3 * n)
-    out = np.empty(3 * n)
+    z0 = work[0][8]
+    out = work[0][9]
     code = 1
     its = 0
     rmax = math.inf
@@ -122,7 +123,7 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
                 z0[3 * i + 2] = u_n[i]
         code, its, rmax = janssen_newton(z0, out, m, kd, lam_star, shift, lam_s, lower, u_w,
                                          fpj, disp, has_shift, has_res, max_iter, kinds, params,
-                                         factors, knots, coefs)
+                                         factors, knots, coefs, work)
     res[4] = its
     res[5] = rmax
     res[6] = dt_eff
@@ -187,7 +188,8 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
     maxcuts = cuts.shape[0]
     res = np.empty(8)
     dg = np.empty(8)
-    W = np.empty((NWORK, n + 1))  # the Newton's work array, once per call
+    W = np.empty((NWORK, n + 1))  # the Newton's work arrays, once per call
+    jw = newton_work(n if has_uw else 1)
     e0, e1, e2 = W[ROW_E0], W[ROW_E1], W[ROW_E2]
     # φ'' of the head state for the step limit (evaluated here once, then kept from the
     # accepted step's energy), and the limit's constant off-diagonal
@@ -241,7 +243,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
                              Ur[head], S[head, D], LSr[head], has_res, window, fj[4], fj[5],
                              shift, has_shift, UWr[head], m, kd, fp, fj, max_it, kinds, params,
                              factors, knots, coefs, Lr[tr], Pr[tr], Ur[tr], LSr[tr], UWr[tr],
-                             res)
+                             res, jw)
             wall = res[7]
         else:
             c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, disp, cval, S[head, P],

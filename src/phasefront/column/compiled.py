@@ -308,7 +308,7 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
                              sh if sh is not None else _zeros(n), sh is not None, state["u_w"],
                              g.weights, model._kd, model._fused_fp, fj,
                              model.scene.numerics.max_newton, *model.table, lam, p, u, lam_s_new,
-                             u_w_new, res)
+                             u_w_new, res, _module("_janssen_kernel").newton_work(n))
     its, resid = int(res[4]), float(res[5])
     if code != 0:
         return StepOutcome(None, False, its, REASONS[code] if code < 6 else "nan", resid)

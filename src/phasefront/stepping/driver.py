@@ -113,6 +113,18 @@ class Tracker(Protocol):
     def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None: ...
 
 
+def sorted_unique(values: Any) -> np.ndarray:
+    """``np.unique`` of a float array (sorted, duplicates dropped; the same array) without its
+    general machinery (a few µs per run)."""
+    a = np.sort(np.asarray(values, dtype=float).ravel())
+    if a.size < 2 or np.isnan(a[-1]):
+        return np.unique(a)
+    keep = np.empty(a.size, dtype=bool)
+    keep[0] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]
+
+
 def _row_of(model: Model, st: State, err: float, iterations: int) -> dict[str, float]:
     """The history row of state ``st`` (time, dt, the model's diagnostics, step statistics)."""
     row = {"time": float(st["t"]), "dt": float(st.get("dt", 0.0))}
@@ -160,7 +172,7 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
     the history row of ``ds.state`` if the caller has it (the last row when no step is taken).
     """
     prof = profile if profile is not None else {}
-    stops = np.unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
+    stops = sorted_unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
     outs = np.asarray(output_times, float)
     if row is None:
         row = _row(model, ds, 0.0, 0)
