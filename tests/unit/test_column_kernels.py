@@ -284,6 +284,70 @@ def test_janssen_band_solve_equals_lapack(n: int) -> None:
     assert not jk.band_solve(A0, b.copy())
 
 
+def _gbsv_full_width(A: np.ndarray, b: np.ndarray, KL: int, KU: int) -> np.ndarray | None:
+    """Band LU with partial pivoting in plain Python floats, every row update over the full fill
+    width ``KU + KL`` (the dense-band algorithm, operation for operation); ``None`` if
+    singular."""
+    n, W = A.shape
+    a = [list(map(float, r)) for r in A]
+    x = list(map(float, b))
+    for k in range(n):
+        q, best = 0, abs(a[k][KL])
+        for r in range(1, min(KL, n - 1 - k) + 1):
+            if abs(a[k + r][KL - r]) > best:
+                q, best = r, abs(a[k + r][KL - r])
+        if best == 0.0:
+            return None
+        if q:
+            for j in range(KU + KL + 1):
+                a[k][KL + j], a[k + q][KL - q + j] = a[k + q][KL - q + j], a[k][KL + j]
+            x[k], x[k + q] = x[k + q], x[k]
+        inv = 1.0 / a[k][KL]
+        for r in range(1, min(KL, n - 1 - k) + 1):
+            l = a[k + r][KL - r] * inv
+            a[k + r][KL - r] = 0.0
+            for j in range(1, KU + KL + 1):
+                a[k + r][KL - r + j] = a[k + r][KL - r + j] - l * a[k][KL + j]
+            x[k + r] = x[k + r] - l * x[k]
+    for i in range(n - 1, -1, -1):
+        acc = x[i]
+        for j in range(1, min(KU + KL, n - 1 - i) + 1):
+            acc = acc - a[i][KL + j] * x[i + j]
+        x[i] = acc / a[i][KL]
+    return np.array(x)
+
+
+@needs_numba
+@pytest.mark.parametrize("n", [2, 6, 13, 31, 60])
+def test_band_lu_skipping_zeros_equals_full_width(n: int) -> None:
+    """:func:`._janssen_kernel.band_lu_solve` skips the row updates with an exact zero
+    multiplier or pivot-row entry: on band matrices with the 3-field step's structural zeros
+    (and random extra zeros, pivoting in most columns) its solution equals the full-width
+    elimination's to the last bit (as values: an exact zero may differ in sign)."""
+    from phasefront.column import _janssen_kernel as jk
+
+    KL, KU, W = jk.KL, jk.KU, jk.W
+    rng = np.random.default_rng(100 + n)
+    for trial in range(20):
+        A = np.zeros((n, W))
+        for i in range(n):
+            for j in range(max(0, i - KL), min(n, i + KU + 1)):
+                if rng.random() < (0.45 if trial % 2 else 0.8):
+                    A[i, j - i + KL] = rng.normal() * 10.0 ** rng.integers(-3, 4)
+            if rng.random() < 0.5:
+                A[i, KL] = 0.0  # a zero diagonal: pivoting needed
+        b = rng.normal(size=n)
+        b[rng.random(n) < 0.2] = 0.0
+        expect = _gbsv_full_width(A, b, KL, KU)
+        x = b.copy()
+        ok = jk.band_solve(A.copy(), x)
+        if expect is None:
+            assert not ok
+            continue
+        assert ok
+        assert np.array_equal(x, expect), (trial, np.max(np.abs(x - expect)))
+
+
 def _dgtsv_reference(dl: list, d: list, du: list, b: list) -> list | None:
     """LAPACK dgtsv (Gaussian elimination with partial pivoting, one right-hand side) in plain
     Python floats, operation for operation; ``None`` if singular."""

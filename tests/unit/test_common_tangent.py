@@ -346,3 +346,34 @@ def test_import_loads_no_plotting_or_vtk() -> None:
             "print(bad); sys.exit(1 if bad else 0)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_memo_keeps_constructions_across_runs_by_parameter_bits() -> None:
+    """Inside ``memo()`` blocks a built-in energy's construction is found again in a later block
+    for an equal-parameter object (same numbers, bit for bit; ``energy`` the new object); new
+    parameters construct anew; a convex energy raises a fresh NoTransformation each time; a
+    Custom energy has no fingerprint (never kept)."""
+    from phasefront.common_tangent import cache
+
+    def mx(e: object) -> object:
+        with cache.memo():
+            return pf.maxwell(e)
+
+    a = mx(Quartic(k=1.0, l1=0.8, l2=1.0, m=-0.05))
+    b_energy = Quartic(k=1.0, l1=0.8, l2=1.0, m=-0.05)
+    b = mx(b_energy)
+    assert b.energy is b_energy and a.energy is not b_energy
+    fresh = pf.maxwell(Quartic(k=1.0, l1=0.8, l2=1.0, m=-0.05))  # outside a block: constructed
+    for name in ("lam_L", "lam_H", "p_t", "lam_spinodal_L", "p_spinodal_H", "min_d2phi"):
+        assert np.float64(getattr(b, name)).tobytes() == np.float64(getattr(fresh, name)).tobytes()
+    c = mx(Quartic(k=1.0, l1=0.8, l2=1.0, m=-0.04))
+    assert c.p_t != b.p_t
+    errors = []
+    for _ in range(2):
+        with pytest.raises(pf.NoTransformation) as info:
+            mx(RingTangent())
+        errors.append(info.value)
+    assert errors[0] is not errors[1] and str(errors[0]) == str(errors[1])
+    assert cache.fingerprint(Custom(lambda x: (x - 0.9) ** 4, domain=(0.5, 1.5))) is None
+    assert cache.fingerprint(Quartic(k=np.array([1.0, 2.0]), l1=0.8, l2=1.0)) is None  # a batch
+    assert cache.fingerprint(RingTangent(E_t=0.0 + 4e3)) == cache.fingerprint(RingTangent())
