@@ -3,7 +3,11 @@ snapshot without the frame, the history columns from one block, ``sorted_unique`
 
 from __future__ import annotations
 
+import warnings
+from typing import Any
+
 import numpy as np
+import pytest
 
 import phasefront as pf
 from phasefront.column import ColumnModel
@@ -71,3 +75,28 @@ def test_sorted_unique_equals_np_unique() -> None:
         assert _bits(sorted_unique(a)) == _bits(np.unique(a))
     assert _bits(sorted_unique([3.0, np.nan, 1.0, np.nan])) == _bits(np.unique([3.0, np.nan, 1.0,
                                                                                np.nan]))
+
+
+def test_marched_rows_as_blocks_equal_the_row_feed(monkeypatch: Any) -> None:
+    """A marched run feeds its rows to the trackers as blocks when all of them take blocks
+    (``on_rows``), else row by row; both give the same history (bits), events and stats — on a
+    run with Newton cuts between the rows."""
+    from phasefront.column.compiled import available
+    from phasefront.stepping.trackers import EventTracker
+
+    if not available():
+        pytest.skip("numba is not installed")
+    scene = {"geometry": {"height": 0.1, "elements": 40, "diameter": 0.1},
+             "walls": {"friction": 0.3}, "material": {"energy": {"model": "ring_buckling"}},
+             "ram": {"pressure": [[0.0, 980.0], [1.0, 1e7]]},
+             "numerics": {"kernel": "compiled", "max_newton": 3}}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        blocks = pf.run(scene, progress=False)
+        monkeypatch.delattr(EventTracker, "on_rows")
+        rows = pf.run(scene, progress=False)
+    assert blocks.stats == rows.stats and blocks.events == rows.events
+    assert blocks.stats["failures"] > 0 and blocks.stats["accepted"] > 10
+    assert list(blocks.history) == list(rows.history)
+    for k in rows.history:
+        assert _bits(blocks.history[k]) == _bits(rows.history[k]), k

@@ -23,12 +23,33 @@ from ..stepping.driver import DriverState, StepControls
 from .compiled import REASONS, _module
 from .janssen import PUSH_SCALE
 
-__all__ = ["ColumnMarch"]
+__all__ = ["ColumnMarch", "RowBlock"]
 
 Array = NDArray[np.float64]
 _CODES = ("budget", "output", "completed", "max_steps", "failed")
 _SCALARS = ("t", "dt", "d", "P", "ram_work", "viscous_dissipation", "wall_dissipation",
             "resistance_dissipation")
+
+
+class RowBlock:
+    """The history rows of one march call: ``keys`` (the columns) and ``values`` (one row per
+    accepted step); a tracker with ``on_rows`` takes them as the block, any other as
+    :meth:`row` dicts (the values of the per-step loop's rows)."""
+
+    __slots__ = ("keys", "values")
+
+    def __init__(self, keys: tuple[str, ...], values: Array) -> None:
+        self.keys = keys
+        self.values = values
+
+    def __len__(self) -> int:
+        return self.values.shape[0]
+
+    def row(self, j: int) -> dict[str, float]:
+        return dict(zip(self.keys, self.values[j].tolist()))
+
+    def dicts(self) -> list[dict[str, float]]:
+        return [dict(zip(self.keys, r)) for r in self.values.tolist()]
 
 
 class ColumnMarch:
@@ -127,11 +148,10 @@ class ColumnMarch:
         return out
 
     # -- one call ---------------------------------------------------------------------------
-    def run(self, ds: DriverState, budget: int) -> tuple[list[dict[str, float]],
-                                                          list[dict[str, Any]], str]:
+    def run(self, ds: DriverState, budget: int) -> tuple[RowBlock, list[dict[str, Any]], str]:
         """March from ``ds`` for at most ``budget`` accepted steps; updates ``ds`` (state,
         older, counters, ``dt_next``, ``just_rejected``, the output index; not the events) and
-        returns the history rows, the cut records (``before``: the number of rows before it,
+        returns the history rows (:class:`RowBlock`), the cut records (``before``: the number of rows before it,
         ``time``, ``dt``, ``reason``, ``iterations``, ``residual``) and the stop code
         (``"budget"``, ``"output"``: the last row is at output ``ds.output_index``,
         ``"completed"``, ``"max_steps"``, ``"failed"``)."""
@@ -159,8 +179,7 @@ class ColumnMarch:
             int(v) for v in iv[2:7])
         ds.just_rejected = bool(iv[7])
         ds.dt_next = float(self.fv[0])
-        keys = self.keys
-        out_rows = [dict(zip(keys, r)) for r in rows[:nr].tolist()]
+        out_rows = RowBlock(self.keys, rows[:nr].copy())
         cuts = [{"before": int(c[0]), "time": c[1], "dt": c[2],
                  "reason": REASONS[int(c[3])] if c[3] < 6 else "nan", "iterations": int(c[4]),
                  "residual": c[5]} for c in self.cuts[:nc].tolist()]

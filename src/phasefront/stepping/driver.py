@@ -330,7 +330,8 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
     :data:`_CHUNK_S` of wall time, and never beyond the step at which a tracker's optional
     ``step_budget(ds)`` says it needs the complete state, e.g. a checkpoint every N steps).
     Its rows are then fed to the trackers in order, with its cut events interleaved as they
-    happened; ``on_output`` and ``on_step_end`` see the complete driver state of the chunk's
+    happened (as blocks between cuts when every tracker has ``on_rows``, :func:`_feed_block`);
+    ``on_output`` and ``on_step_end`` see the complete driver state of the chunk's
     last step (``on_step`` of the earlier rows sees the right ``ds.step`` and events, the
     chunk's final ``ds.state``). ``should_stop`` is checked between chunks.
     """
@@ -350,23 +351,23 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
         if rows:
             chunk = int(min(4096, max(4, _CHUNK_S * len(rows) / max(spent, 1e-9))))
         tic = _time.perf_counter()
-        step_end, ci = ds.step, 0
-        for j, new_row in enumerate(rows + [None]):
-            while ci < len(cuts) and (new_row is None or cuts[ci]["before"] <= j):
-                cut = cuts[ci]
-                if failures0 + ci + 1 <= 200:  # keep the record bounded, as _cut
-                    ds.events.append({"kind": "step_cut", "time": cut["time"], "dt": cut["dt"],
-                                      "reason": cut["reason"], "iterations": cut["iterations"],
-                                      "residual": cut["residual"]})
-                ci += 1
-            if new_row is None:
-                break
-            ds.step = step0 + j + 1
-            row = new_row
-            for tr in trackers:
-                tr.on_step(ds, row)
+        step_end = ds.step
+        if hasattr(rows, "row") and all(hasattr(tr, "on_rows") for tr in trackers):
+            row = _feed_block(rows, cuts, trackers, ds, step0, failures0, row)
+        else:
+            ci = 0
+            for j, new_row in enumerate(list(getattr(rows, "dicts", lambda: rows)()) + [None]):
+                while ci < len(cuts) and (new_row is None or cuts[ci]["before"] <= j):
+                    _cut_event(ds, cuts[ci], failures0 + ci + 1)
+                    ci += 1
+                if new_row is None:
+                    break
+                ds.step = step0 + j + 1
+                row = new_row
+                for tr in trackers:
+                    tr.on_step(ds, row)
         ds.step = step_end
-        if rows:
+        if ds.step > step0:
             _finish_step(trackers, ds, row, code == "output")
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
         if code == "failed":
@@ -375,3 +376,30 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
                       f"s, residual {c['residual']:.3g})")
             break
     return reason, row
+
+
+def _cut_event(ds: DriverState, cut: dict[str, Any], k: int) -> None:
+    """The event of the ``k``-th cut of a run (a marched cut record; bounded as :func:`_cut`)."""
+    if k <= 200:  # keep the record bounded, as _cut
+        ds.events.append({"kind": "step_cut", "time": cut["time"], "dt": cut["dt"],
+                          "reason": cut["reason"], "iterations": cut["iterations"],
+                          "residual": cut["residual"]})
+
+
+def _feed_block(block: Any, cuts: list[dict[str, Any]], trackers: Sequence[Tracker],
+                ds: DriverState, step0: int, failures0: int,
+                row: dict[str, float]) -> dict[str, float]:
+    """A marched chunk's rows to trackers that all take blocks (``on_rows(ds, block, j0,
+    j1)``): the rows between two cuts in one call each, the cut events in between, in the
+    order of the per-row feed; ``ds.step`` is the segment's last step. Returns the last row."""
+    j0, nr = 0, len(block)
+    for ci in range(len(cuts) + 1):
+        j1 = cuts[ci]["before"] if ci < len(cuts) else nr
+        if j1 > j0:
+            ds.step = step0 + j1
+            for tr in trackers:
+                tr.on_rows(ds, block, j0, j1)
+            j0 = j1
+        if ci < len(cuts):
+            _cut_event(ds, cuts[ci], failures0 + ci + 1)
+    return block.row(nr - 1) if nr else row

@@ -39,7 +39,10 @@ class HistoryTracker:
 
     def __init__(self, path: Path | None = None, every_s: float = 2.0,
                  rows: list[dict[str, float]] | None = None) -> None:
-        self.rows: list[dict[str, float]] = rows if rows is not None else []
+        self._rows: list[dict[str, float]] = rows if rows is not None else []
+        #: rows fed as blocks (:meth:`on_rows`, in memory only), after ``_rows``: ``(keys,
+        #: values)`` with ``front_speed`` as the last column
+        self._blocks: list[tuple[tuple[str, ...], np.ndarray]] = []
         self.path = path
         self.every_s = every_s
         self._last = _time.monotonic()
@@ -53,6 +56,15 @@ class HistoryTracker:
 
     def _complete(self, row: dict[str, float]) -> dict[str, float]:
         return {c: float(row.get(c, np.nan)) for c in HISTORY_COLUMNS}
+
+    @property
+    def rows(self) -> list[dict[str, float]]:
+        """All rows as dicts (the blocks turned into rows on first access)."""
+        if self._blocks:
+            for keys, values in self._blocks:
+                self._rows.extend(dict(zip(keys, r)) for r in values.tolist())
+            self._blocks = []
+        return self._rows
 
     def add(self, row: dict[str, float]) -> None:
         if self.rows:
@@ -70,6 +82,29 @@ class HistoryTracker:
         if self._writer is not None and _time.monotonic() - self._last > self.every_s:
             self.flush()
 
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        """Rows ``j0 … j1 − 1`` of a block (:class:`phasefront.column.march.RowBlock`), as
+        :meth:`on_step` of each would add them (``front_speed`` by the same operations); kept
+        as one array unless a CSV is written."""
+        if self._writer is not None or not self._rows:
+            for j in range(j0, j1):
+                self.on_step(ds, block.row(j))
+            return
+        keys = tuple(block.keys)
+        vals = block.values[j0:j1]
+        t, fr = vals[:, keys.index("time")], vals[:, keys.index("front_reference")]
+        if self._blocks:
+            last_keys, last = self._blocks[-1]
+            t0 = last[-1, last_keys.index("time")]
+            f0 = last[-1, last_keys.index("front_reference")]
+        else:
+            t0, f0 = self._rows[-1]["time"], self._rows[-1]["front_reference"]
+        dt = t - np.concatenate(([t0], t[:-1]))
+        dfr = fr - np.concatenate(([f0], fr[:-1]))
+        speed = np.zeros(dt.size)
+        np.divide(dfr, dt, out=speed, where=dt > 0)
+        self._blocks.append((keys + ("front_speed",), np.column_stack((vals, speed))))
+
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
@@ -84,14 +119,25 @@ class HistoryTracker:
     def arrays(self) -> dict[str, np.ndarray]:
         """The columns as float arrays (rows of one C-contiguous block; NaN where a row lacks
         the key)."""
-        keys = list(HISTORY_COLUMNS) + [k for k in (self.rows[0] if self.rows else {})
-                                        if k not in HISTORY_COLUMNS]
-        if not self.rows:
+        first = self._rows[0] if self._rows else (
+            dict.fromkeys(self._blocks[0][0]) if self._blocks else {})
+        keys = list(HISTORY_COLUMNS) + [k for k in first if k not in HISTORY_COLUMNS]
+        if not self._rows and not self._blocks:
             return {k: np.array([], dtype=float) for k in keys}
         nan = [np.nan] * len(keys)
-        flat = np.fromiter(chain.from_iterable(map(r.get, keys, nan) for r in self.rows),
-                           dtype=float, count=len(self.rows) * len(keys))
-        cols = np.ascontiguousarray(flat.reshape(len(self.rows), len(keys)).T)
+        rows = self._rows
+        flat = np.fromiter(chain.from_iterable(map(r.get, keys, nan) for r in rows),
+                           dtype=float, count=len(rows) * len(keys))
+        parts = [flat.reshape(len(rows), len(keys))]
+        for bkeys, values in self._blocks:
+            part = np.full((values.shape[0], len(keys)), np.nan)
+            where = {k: i for i, k in enumerate(bkeys)}
+            for i, k in enumerate(keys):
+                if k in where:
+                    part[:, i] = values[:, where[k]]
+            parts.append(part)
+        table = parts[0] if len(parts) == 1 else np.concatenate(parts)
+        cols = np.ascontiguousarray(table.T)
         return dict(zip(keys, cols))
 
 
@@ -121,6 +167,9 @@ class SnapshotTracker:
         }))
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
         pass
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
@@ -156,6 +205,9 @@ class VtkTracker:
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        pass
+
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         self.write(ds.state)
 
@@ -187,6 +239,21 @@ class EventTracker:
                          f"ram pressure {row['ram_pressure']:.4g} Pa")
         self._domains = n
 
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        """:meth:`on_step` of rows ``j0 … j1 − 1`` of a block (only the rows where the number
+        of H domains changes are looked at)."""
+        keys = tuple(block.keys)
+        if "h_domains" not in keys:
+            return
+        n = block.values[j0:j1, keys.index("h_domains")]
+        if n.size == 0:
+            return
+        prev = np.concatenate(([np.nan if self._domains is None else self._domains], n[:-1]))
+        for j in np.flatnonzero(n > prev):  # (NaN compares False: no event without a previous)
+            self._domains = float(prev[j])
+            self.on_step(ds, block.row(j0 + int(j)))
+        self._domains = float(n[-1])
+
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
@@ -214,6 +281,10 @@ class ProgressTracker:
             self._shown = k
             self.bar.set_postfix(p=f"{row['ram_pressure']:.3g}", alpha=f"{row['alpha']:.2f}",
                                  refresh=False)
+
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        if j1 > j0:
+            self.on_step(ds, block.row(j1 - 1))
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
@@ -321,6 +392,9 @@ class CheckpointTracker:
         self.written += 1
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
         pass
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
