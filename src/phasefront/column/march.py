@@ -151,10 +151,10 @@ class ColumnMarch:
     def run(self, ds: DriverState, budget: int) -> tuple[RowBlock, list[dict[str, Any]], str]:
         """March from ``ds`` for at most ``budget`` accepted steps; updates ``ds`` (state,
         older, counters, ``dt_next``, ``just_rejected``, the output index; not the events) and
-        returns the history rows (:class:`RowBlock`), the cut records (``before``: the number of rows before it,
-        ``time``, ``dt``, ``reason``, ``iterations``, ``residual``) and the stop code
-        (``"budget"``, ``"output"``: the last row is at output ``ds.output_index``,
-        ``"completed"``, ``"max_steps"``, ``"failed"``)."""
+        returns the history rows (:class:`RowBlock`), the cut records (``before``: the number
+        of rows before it, ``time``, ``dt``, ``reason``, ``iterations``, ``residual``) and the
+        stop code (``"budget"``, ``"output"``: the last row is at output ``ds.output_index``,
+        ``"completed"``, ``"max_steps"``, ``"failed"``). At most :data:`MAX_ROWS` steps a call."""
         if ds.state is not self._state or ds.older is not self._older:
             self._load(ds)
         iv = self.iv
