@@ -96,6 +96,9 @@ class ColumnMarch:
         self.counts = np.zeros(2, dtype=np.int64)
         self.keys = self.kern.ROW_KEYS
         self._rows = np.empty((0, len(self.keys)))
+        #: steps of the first call (the driver then sizes the calls from their speed): about
+        #: 20 ms of stepping at ~0.4 µs per node and step, 8 to MAX_ROWS
+        self.first_budget = int(min(self.MAX_ROWS, max(8, 5e4 / n)))
         self._state: dict | None = None
         self._older: dict | None = None
 

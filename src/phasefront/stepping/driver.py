@@ -327,7 +327,8 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
 
     The march takes the steps, cuts and rejections of :func:`_loop` and returns at output
     times, on a stop condition and after a bounded number of accepted steps (sized to about
-    :data:`_CHUNK_S` of wall time, and never beyond the step at which a tracker's optional
+    :data:`_CHUNK_S` of wall time — the first chunk the march's ``first_budget`` steps, if it
+    says, else 8 —, and never beyond the step at which a tracker's optional
     ``step_budget(ds)`` says it needs the complete state, e.g. a checkpoint every N steps).
     Its rows are then fed to the trackers in order, with its cut events interleaved as they
     happened (as blocks between cuts when every tracker has ``on_rows``, :func:`_feed_block`);
@@ -336,7 +337,7 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
     chunk's final ``ds.state``). ``should_stop`` is checked between chunks.
     """
     budgets = [b for b in (getattr(tr, "step_budget", None) for tr in trackers) if b is not None]
-    chunk = 8
+    chunk = int(getattr(marcher, "first_budget", 8))  # then sized from the measured speed
     while True:
         t = float(ds.state["t"])
         reason = _stop_reason(ds, t, end_time, controls, should_stop)
