@@ -73,6 +73,8 @@ def test_sorted_unique_equals_np_unique() -> None:
     for _ in range(500):
         a = rng.choice(pool, size=int(rng.integers(1, 9)))
         assert _bits(sorted_unique(a)) == _bits(np.unique(a))
+    for a in ([], [np.nan], [2.0]):
+        assert _bits(sorted_unique(a)) == _bits(np.unique(np.asarray(a, dtype=float)))
     assert _bits(sorted_unique([3.0, np.nan, 1.0, np.nan])) == _bits(np.unique([3.0, np.nan, 1.0,
                                                                                np.nan]))
 

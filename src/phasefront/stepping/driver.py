@@ -117,7 +117,9 @@ def sorted_unique(values: Any) -> np.ndarray:
     """``np.unique`` of a float array (sorted, duplicates dropped; the same array) without its
     general machinery (a few µs per run)."""
     a = np.sort(np.asarray(values, dtype=float).ravel())
-    if a.size < 2 or np.isnan(a[-1]):
+    if a.size < 2:
+        return a
+    if np.isnan(a[-1]):
         return np.unique(a)
     keep = np.empty(a.size, dtype=bool)
     keep[0] = True
