@@ -130,11 +130,15 @@ class HistoryTracker:
                            dtype=float, count=len(rows) * len(keys))
         parts = [flat.reshape(len(rows), len(keys))]
         for bkeys, values in self._blocks:
-            part = np.full((values.shape[0], len(keys)), np.nan)
             where = {k: i for i, k in enumerate(bkeys)}
-            for i, k in enumerate(keys):
-                if k in where:
-                    part[:, i] = values[:, where[k]]
+            idx = [where.get(k, -1) for k in keys]
+            if min(idx) >= 0:
+                parts.append(values[:, idx])
+                continue
+            part = np.full((values.shape[0], len(keys)), np.nan)
+            for i, c in enumerate(idx):
+                if c >= 0:
+                    part[:, i] = values[:, c]
             parts.append(part)
         table = parts[0] if len(parts) == 1 else np.concatenate(parts)
         cols = np.ascontiguousarray(table.T)
@@ -245,14 +249,11 @@ class EventTracker:
         keys = tuple(block.keys)
         if "h_domains" not in keys:
             return
-        n = block.values[j0:j1, keys.index("h_domains")]
-        if n.size == 0:
-            return
-        prev = np.concatenate(([np.nan if self._domains is None else self._domains], n[:-1]))
-        for j in np.flatnonzero(n > prev):  # (NaN compares False: no event without a previous)
-            self._domains = float(prev[j])
-            self.on_step(ds, block.row(j0 + int(j)))
-        self._domains = float(n[-1])
+        column = block.values[j0:j1, keys.index("h_domains")].tolist()
+        for j, n in enumerate(column):
+            if self._domains is not None and n > self._domains:
+                self.on_step(ds, block.row(j0 + j))  # the event; sets the count
+            self._domains = n
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
