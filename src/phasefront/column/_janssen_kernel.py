@@ -70,7 +70,9 @@ def band_lu_solve(A: Any, b: Any, cols: Any) -> bool:
     elimination (every row update over the full fill width), so the factors and the solution
     are the same to the last bit; what is skipped are the updates with an exact zero
     multiplier or pivot-row entry (``a − l·0 = a``; an infinite or NaN entry still spreads to
-    the solution, which is then reported non-finite by the caller, as before). The Jacobian of
+    the solution, which is then reported non-finite by the caller, as before). Only the sign
+    of an exactly zero component can differ (``−0 − (±0)``: e.g. the correction of a
+    prescribed ``u_0``), which leaves the iterate ``z + α dz`` unchanged. The Jacobian of
     the 3-field step has at most two nonzeros right of the diagonal in each row of ``U`` and
     one or two nonzero multipliers per column, so this does a fifth of the dense updates; the
     back substitution runs over the nonzero offsets recorded during the elimination
