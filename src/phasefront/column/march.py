@@ -23,12 +23,33 @@ from ..stepping.driver import DriverState, StepControls
 from .compiled import REASONS, _module
 from .janssen import PUSH_SCALE
 
-__all__ = ["ColumnMarch"]
+__all__ = ["ColumnMarch", "RowBlock"]
 
 Array = NDArray[np.float64]
 _CODES = ("budget", "output", "completed", "max_steps", "failed")
 _SCALARS = ("t", "dt", "d", "P", "ram_work", "viscous_dissipation", "wall_dissipation",
             "resistance_dissipation")
+
+
+class RowBlock:
+    """The history rows of one march call: ``keys`` (the columns) and ``values`` (one row per
+    accepted step); a tracker with ``on_rows`` takes them as the block, any other as
+    :meth:`row` dicts (the values of the per-step loop's rows)."""
+
+    __slots__ = ("keys", "values")
+
+    def __init__(self, keys: tuple[str, ...], values: Array) -> None:
+        self.keys = keys
+        self.values = values
+
+    def __len__(self) -> int:
+        return self.values.shape[0]
+
+    def row(self, j: int) -> dict[str, float]:
+        return dict(zip(self.keys, self.values[j].tolist()))
+
+    def dicts(self) -> list[dict[str, float]]:
+        return [dict(zip(self.keys, r)) for r in self.values.tolist()]
 
 
 class ColumnMarch:
@@ -37,6 +58,8 @@ class ColumnMarch:
     ``stops`` the sorted breakpoints with the end time, ``outs`` the output times."""
 
     MAX_CUTS = 64
+    #: accepted steps per call at most (the rows buffer, reused, stays below malloc's mmap size)
+    MAX_ROWS = 512
 
     def __init__(self, model: Any, controls: StepControls, schedule: Any, stops: Array,
                  outs: Array, end_time: float) -> None:
@@ -72,6 +95,10 @@ class ColumnMarch:
         self.cuts = np.zeros((self.MAX_CUTS, 6))
         self.counts = np.zeros(2, dtype=np.int64)
         self.keys = self.kern.ROW_KEYS
+        self._rows = np.empty((0, len(self.keys)))
+        #: steps of the first call (the driver then sizes the calls from their speed): about
+        #: 20 ms of stepping at ~0.4 µs per node and step, 8 to MAX_ROWS
+        self.first_budget = int(min(self.MAX_ROWS, max(8, 5e4 / n)))
         self._state: dict | None = None
         self._older: dict | None = None
 
@@ -134,22 +161,24 @@ class ColumnMarch:
         return out
 
     # -- one call ---------------------------------------------------------------------------
-    def run(self, ds: DriverState, budget: int) -> tuple[list[dict[str, float]],
-                                                          list[dict[str, Any]], str]:
+    def run(self, ds: DriverState, budget: int) -> tuple[RowBlock, list[dict[str, Any]], str]:
         """March from ``ds`` for at most ``budget`` accepted steps; updates ``ds`` (state,
         older, counters, ``dt_next``, ``just_rejected``, the output index; not the events) and
-        returns the history rows, the cut records (``before``: the number of rows before it,
-        ``time``, ``dt``, ``reason``, ``iterations``, ``residual``) and the stop code
-        (``"budget"``, ``"output"``: the last row is at output ``ds.output_index``,
-        ``"completed"``, ``"max_steps"``, ``"failed"``)."""
+        returns the history rows (:class:`RowBlock`), the cut records (``before``: the number
+        of rows before it, ``time``, ``dt``, ``reason``, ``iterations``, ``residual``) and the
+        stop code (``"budget"``, ``"output"``: the last row is at output ``ds.output_index``,
+        ``"completed"``, ``"max_steps"``, ``"failed"``). At most :data:`MAX_ROWS` steps a call."""
         if ds.state is not self._state or ds.older is not self._older:
             self._load(ds)
         iv = self.iv
         iv[2:8] = (ds.step, ds.rejected, ds.failures, ds.newton_iterations, ds.output_index,
                    int(ds.just_rejected))
         self.fv[0] = ds.dt_next
+        budget = min(budget, self.MAX_ROWS)
         self.ip[12] = budget
-        rows = np.empty((budget, len(self.keys)))
+        rows = self._rows
+        if rows.shape[0] < budget:
+            rows = self._rows = np.empty((budget, len(self.keys)))
         m = self.model
         code = self.kern.march(self.L, self.U, self.P, self.LS, self.UW, self.S, iv, self.fv,
                                m._fused_fp, self.fj, self.ctl, self.ip, m.grid.weights, m._kd,
@@ -163,8 +192,7 @@ class ColumnMarch:
             int(v) for v in iv[2:7])
         ds.just_rejected = bool(iv[7])
         ds.dt_next = float(self.fv[0])
-        keys = self.keys
-        out_rows = [dict(zip(keys, r)) for r in rows[:nr].tolist()]
+        out_rows = RowBlock(self.keys, rows[:nr].copy())
         cuts = [{"before": int(c[0]), "time": c[1], "dt": c[2],
                  "reason": REASONS[int(c[3])] if c[3] < 6 else "nan", "iterations": int(c[4]),
                  "residual": c[5]} for c in self.cuts[:nc].tolist()]

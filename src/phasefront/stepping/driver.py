@@ -113,6 +113,20 @@ class Tracker(Protocol):
     def on_finish(self, ds: DriverState, row: dict[str, float], reason: str) -> None: ...
 
 
+def sorted_unique(values: Any) -> np.ndarray:
+    """``np.unique`` of a float array (sorted, duplicates dropped; the same array) without its
+    general machinery (a few µs per run)."""
+    a = np.sort(np.asarray(values, dtype=float).ravel())
+    if a.size < 2:
+        return a
+    if np.isnan(a[-1]):
+        return np.unique(a)
+    keep = np.empty(a.size, dtype=bool)
+    keep[0] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]
+
+
 def _row_of(model: Model, st: State, err: float, iterations: int) -> dict[str, float]:
     """The history row of state ``st`` (time, dt, the model's diagnostics, step statistics)."""
     row = {"time": float(st["t"]), "dt": float(st.get("dt", 0.0))}
@@ -148,7 +162,7 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
           trackers: Sequence[Tracker], ds: DriverState,
           should_stop: Callable[[], bool] = lambda: False,
           profile: dict[str, float] | None = None,
-          schedule: Any = None) -> tuple[DriverState, str]:
+          schedule: Any = None, row: dict[str, float] | None = None) -> tuple[DriverState, str]:
     """Run the loop from ``ds`` to ``end_time``; returns the final driver state and stop reason.
 
     ``output_times`` must be increasing; ``ds.output_index`` is the next one to hit. A fresh run
@@ -156,12 +170,14 @@ def drive(model: Model, control_at: Callable[[float], Any], end_time: float,
     ram's piecewise-linear form behind ``control_at``
     (:class:`phasefront.loading.ram.Schedule`), if it has one; a model with a
     ``marcher(controls, schedule, stops, outs, end_time)`` that returns a march then runs the
-    loop in compiled chunks (:func:`_march_loop`), the same steps as :func:`_loop`.
+    loop in compiled chunks (:func:`_march_loop`), the same steps as :func:`_loop`. ``row``:
+    the history row of ``ds.state`` if the caller has it (the last row when no step is taken).
     """
     prof = profile if profile is not None else {}
-    stops = np.unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
+    stops = sorted_unique(np.concatenate([np.asarray(breakpoints, float), [end_time]]))
     outs = np.asarray(output_times, float)
-    row = _row(model, ds, 0.0, 0)
+    if row is None:
+        row = _row(model, ds, 0.0, 0)
     reason = ""
     make = getattr(model, "marcher", None)
     marcher = (make(controls, schedule, stops, outs, end_time)
@@ -313,15 +329,17 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
 
     The march takes the steps, cuts and rejections of :func:`_loop` and returns at output
     times, on a stop condition and after a bounded number of accepted steps (sized to about
-    :data:`_CHUNK_S` of wall time, and never beyond the step at which a tracker's optional
+    :data:`_CHUNK_S` of wall time — the first chunk the march's ``first_budget`` steps, if it
+    says, else 8 —, and never beyond the step at which a tracker's optional
     ``step_budget(ds)`` says it needs the complete state, e.g. a checkpoint every N steps).
     Its rows are then fed to the trackers in order, with its cut events interleaved as they
-    happened; ``on_output`` and ``on_step_end`` see the complete driver state of the chunk's
+    happened (as blocks between cuts when every tracker has ``on_rows``, :func:`_feed_block`);
+    ``on_output`` and ``on_step_end`` see the complete driver state of the chunk's
     last step (``on_step`` of the earlier rows sees the right ``ds.step`` and events, the
     chunk's final ``ds.state``). ``should_stop`` is checked between chunks.
     """
     budgets = [b for b in (getattr(tr, "step_budget", None) for tr in trackers) if b is not None]
-    chunk = 8
+    chunk = int(getattr(marcher, "first_budget", 8))  # then sized from the measured speed
     while True:
         t = float(ds.state["t"])
         reason = _stop_reason(ds, t, end_time, controls, should_stop)
@@ -336,23 +354,23 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
         if rows:
             chunk = int(min(4096, max(4, _CHUNK_S * len(rows) / max(spent, 1e-9))))
         tic = _time.perf_counter()
-        step_end, ci = ds.step, 0
-        for j, new_row in enumerate(rows + [None]):
-            while ci < len(cuts) and (new_row is None or cuts[ci]["before"] <= j):
-                cut = cuts[ci]
-                if failures0 + ci + 1 <= 200:  # keep the record bounded, as _cut
-                    ds.events.append({"kind": "step_cut", "time": cut["time"], "dt": cut["dt"],
-                                      "reason": cut["reason"], "iterations": cut["iterations"],
-                                      "residual": cut["residual"]})
-                ci += 1
-            if new_row is None:
-                break
-            ds.step = step0 + j + 1
-            row = new_row
-            for tr in trackers:
-                tr.on_step(ds, row)
+        step_end = ds.step
+        if hasattr(rows, "row") and all(hasattr(tr, "on_rows") for tr in trackers):
+            row = _feed_block(rows, cuts, trackers, ds, step0, failures0, row)
+        else:
+            ci = 0
+            for j, new_row in enumerate(list(getattr(rows, "dicts", lambda: rows)()) + [None]):
+                while ci < len(cuts) and (new_row is None or cuts[ci]["before"] <= j):
+                    _cut_event(ds, cuts[ci], failures0 + ci + 1)
+                    ci += 1
+                if new_row is None:
+                    break
+                ds.step = step0 + j + 1
+                row = new_row
+                for tr in trackers:
+                    tr.on_step(ds, row)
         ds.step = step_end
-        if rows:
+        if ds.step > step0:
             _finish_step(trackers, ds, row, code == "output")
         prof["output"] = prof.get("output", 0.0) + _time.perf_counter() - tic
         if code == "failed":
@@ -361,3 +379,30 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
                       f"s, residual {c['residual']:.3g})")
             break
     return reason, row
+
+
+def _cut_event(ds: DriverState, cut: dict[str, Any], k: int) -> None:
+    """The event of the ``k``-th cut of a run (a marched cut record; bounded as :func:`_cut`)."""
+    if k <= 200:  # keep the record bounded, as _cut
+        ds.events.append({"kind": "step_cut", "time": cut["time"], "dt": cut["dt"],
+                          "reason": cut["reason"], "iterations": cut["iterations"],
+                          "residual": cut["residual"]})
+
+
+def _feed_block(block: Any, cuts: list[dict[str, Any]], trackers: Sequence[Tracker],
+                ds: DriverState, step0: int, failures0: int,
+                row: dict[str, float]) -> dict[str, float]:
+    """A marched chunk's rows to trackers that all take blocks (``on_rows(ds, block, j0,
+    j1)``): the rows between two cuts in one call each, the cut events in between, in the
+    order of the per-row feed; ``ds.step`` is the segment's last step. Returns the last row."""
+    j0, nr = 0, len(block)
+    for ci in range(len(cuts) + 1):
+        j1 = cuts[ci]["before"] if ci < len(cuts) else nr
+        if j1 > j0:
+            ds.step = step0 + j1
+            for tr in trackers:
+                tr.on_rows(ds, block, j0, j1)
+            j0 = j1
+        if ci < len(cuts):
+            _cut_event(ds, cuts[ci], failures0 + ci + 1)
+    return block.row(nr - 1) if nr else row

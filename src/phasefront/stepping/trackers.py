@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import sys
 import time as _time
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -38,7 +39,10 @@ class HistoryTracker:
 
     def __init__(self, path: Path | None = None, every_s: float = 2.0,
                  rows: list[dict[str, float]] | None = None) -> None:
-        self.rows: list[dict[str, float]] = rows if rows is not None else []
+        self._rows: list[dict[str, float]] = rows if rows is not None else []
+        #: rows fed as blocks (:meth:`on_rows`, in memory only), after ``_rows``: ``(keys,
+        #: values)`` with ``front_speed`` as the last column
+        self._blocks: list[tuple[tuple[str, ...], np.ndarray]] = []
         self.path = path
         self.every_s = every_s
         self._last = _time.monotonic()
@@ -52,6 +56,15 @@ class HistoryTracker:
 
     def _complete(self, row: dict[str, float]) -> dict[str, float]:
         return {c: float(row.get(c, np.nan)) for c in HISTORY_COLUMNS}
+
+    @property
+    def rows(self) -> list[dict[str, float]]:
+        """All rows as dicts (the blocks turned into rows on first access)."""
+        if self._blocks:
+            for keys, values in self._blocks:
+                self._rows.extend(dict(zip(keys, r)) for r in values.tolist())
+            self._blocks = []
+        return self._rows
 
     def add(self, row: dict[str, float]) -> None:
         if self.rows:
@@ -69,6 +82,29 @@ class HistoryTracker:
         if self._writer is not None and _time.monotonic() - self._last > self.every_s:
             self.flush()
 
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        """Rows ``j0 … j1 − 1`` of a block (:class:`phasefront.column.march.RowBlock`), as
+        :meth:`on_step` of each would add them (``front_speed`` by the same operations); kept
+        as one array unless a CSV is written."""
+        if self._writer is not None or not self._rows:
+            for j in range(j0, j1):
+                self.on_step(ds, block.row(j))
+            return
+        keys = tuple(block.keys)
+        vals = block.values[j0:j1]
+        t, fr = vals[:, keys.index("time")], vals[:, keys.index("front_reference")]
+        if self._blocks:
+            last_keys, last = self._blocks[-1]
+            t0 = last[-1, last_keys.index("time")]
+            f0 = last[-1, last_keys.index("front_reference")]
+        else:
+            t0, f0 = self._rows[-1]["time"], self._rows[-1]["front_reference"]
+        dt = t - np.concatenate(([t0], t[:-1]))
+        dfr = fr - np.concatenate(([f0], fr[:-1]))
+        speed = np.zeros(dt.size)
+        np.divide(dfr, dt, out=speed, where=dt > 0)
+        self._blocks.append((keys + ("front_speed",), np.column_stack((vals, speed))))
+
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
@@ -81,9 +117,32 @@ class HistoryTracker:
             self._last = _time.monotonic()
 
     def arrays(self) -> dict[str, np.ndarray]:
-        keys = list(HISTORY_COLUMNS) + [k for k in (self.rows[0] if self.rows else {})
-                                        if k not in HISTORY_COLUMNS]
-        return {k: np.array([r.get(k, np.nan) for r in self.rows], dtype=float) for k in keys}
+        """The columns as float arrays (rows of one C-contiguous block; NaN where a row lacks
+        the key)."""
+        first = self._rows[0] if self._rows else (
+            dict.fromkeys(self._blocks[0][0]) if self._blocks else {})
+        keys = list(HISTORY_COLUMNS) + [k for k in first if k not in HISTORY_COLUMNS]
+        if not self._rows and not self._blocks:
+            return {k: np.array([], dtype=float) for k in keys}
+        nan = [np.nan] * len(keys)
+        rows = self._rows
+        flat = np.fromiter(chain.from_iterable(map(r.get, keys, nan) for r in rows),
+                           dtype=float, count=len(rows) * len(keys))
+        parts = [flat.reshape(len(rows), len(keys))]
+        for bkeys, values in self._blocks:
+            where = {k: i for i, k in enumerate(bkeys)}
+            idx = [where.get(k, -1) for k in keys]
+            if min(idx) >= 0:
+                parts.append(values[:, idx])
+                continue
+            part = np.full((values.shape[0], len(keys)), np.nan)
+            for i, c in enumerate(idx):
+                if c >= 0:
+                    part[:, i] = values[:, c]
+            parts.append(part)
+        table = parts[0] if len(parts) == 1 else np.concatenate(parts)
+        cols = np.ascontiguousarray(table.T)
+        return dict(zip(keys, cols))
 
 
 def _axial(u: np.ndarray) -> np.ndarray:
@@ -99,6 +158,10 @@ class SnapshotTracker:
         self.snapshots: list[Snapshot] = snapshots if snapshots is not None else []
 
     def take(self, state: dict[str, Any]) -> None:
+        fields = getattr(self.model, "snapshot_fields", None)
+        if fields is not None:  # the same arrays without building the frame
+            self.snapshots.append(Snapshot(float(state["t"]), fields(state)))
+            return
         fr = self.model.frame(state)
         pd = fr.point_data
         self.snapshots.append(Snapshot(float(state["t"]), {
@@ -108,6 +171,9 @@ class SnapshotTracker:
         }))
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
         pass
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
@@ -143,6 +209,9 @@ class VtkTracker:
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        pass
+
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         self.write(ds.state)
 
@@ -174,6 +243,18 @@ class EventTracker:
                          f"ram pressure {row['ram_pressure']:.4g} Pa")
         self._domains = n
 
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        """:meth:`on_step` of rows ``j0 … j1 − 1`` of a block (only the rows where the number
+        of H domains changes are looked at)."""
+        keys = tuple(block.keys)
+        if "h_domains" not in keys:
+            return
+        column = block.values[j0:j1, keys.index("h_domains")].tolist()
+        for j, n in enumerate(column):
+            if self._domains is not None and n > self._domains:
+                self.on_step(ds, block.row(j0 + j))  # the event; sets the count
+            self._domains = n
+
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
 
@@ -201,6 +282,10 @@ class ProgressTracker:
             self._shown = k
             self.bar.set_postfix(p=f"{row['ram_pressure']:.3g}", alpha=f"{row['alpha']:.2f}",
                                  refresh=False)
+
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
+        if j1 > j0:
+            self.on_step(ds, block.row(j1 - 1))
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
         pass
@@ -308,6 +393,9 @@ class CheckpointTracker:
         self.written += 1
 
     def on_step(self, ds: DriverState, row: dict[str, float]) -> None:
+        pass
+
+    def on_rows(self, ds: DriverState, block: Any, j0: int, j1: int) -> None:
         pass
 
     def on_output(self, ds: DriverState, row: dict[str, float]) -> None:
