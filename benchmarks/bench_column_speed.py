@@ -140,10 +140,11 @@ def friction_peer(quick: bool, repeat: int) -> dict[str, Any]:
                      "err_interp": err_i,
                      "steps": res.stats["accepted"], "newton": res.stats["newton_iterations"],
                      "profile": res.profile})
-        print(f"   phasefront n={n:5d} rtol={rt:.0e}{f' Δt ≤ t_end/{k}' if k else ''}  runtime {rows[-1]['runtime']:7.3f} s"
-              f" (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error (median) {err:.2e} (interpolated "
-              f"{err_i:.2e})  steps "
-              f"{res.stats['accepted']}  Newton {res.stats['newton_iterations']}", flush=True)
+        bound = f" Δt ≤ t_end/{k}" if k else ""
+        print(f"   phasefront n={n:5d} rtol={rt:.0e}{bound}  runtime {rows[-1]['runtime']:7.3f} s"
+              f" (CPU {rows[-1]['cpu']:7.3f} s)  ram-pressure error (median) {err:.2e} "
+              f"(interpolated {err_i:.2e})  steps {res.stats['accepted']}  Newton "
+              f"{res.stats['newton_iterations']}", flush=True)
     for cells, rt in peer_plan:
         times, cpu = [], []
         out: dict[str, Any] = {}
