@@ -361,8 +361,8 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
 
 @numba.njit(**_NJ)
 def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               lam_prev2: Any, dt_n1: float, disp: bool, cval: float, P_n: float, d_n: float, lam_s: Any, has_res: bool,
-               window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
+               lam_prev2: Any, dt_n1: float, disp: bool, cval: float, P_n: float, d_n: float,
+               lam_s: Any, has_res: bool, window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
                kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
                knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any,
                W: Any) -> int:

@@ -78,8 +78,8 @@ def control_value(t: float, mode: int, ct: Any, cv: Any, offset: float) -> float
 @numba.njit(**_NJ)
 def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float,
                  bdf2: bool, lam_prev2: Any, dt_n1: float, disp: bool, cval: float,
-                 p_n: Any, u_n: Any, d_n: float, lam_s: Any, has_res: bool, window: bool, lam_H: float, lam_L: float,
-                 shift: Any, has_shift: bool, u_w: Any, m: Any, kd: Any, fp: Any, fj: Any,
+                 p_n: Any, u_n: Any, d_n: float, lam_s: Any, has_res: bool, window: bool,
+                 lam_H: float, lam_L: float, shift: Any, has_shift: bool, u_w: Any, m: Any, kd: Any, fp: Any, fj: Any,
                  max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any, coefs: Any,
                  lam: Any, p: Any, u: Any, lam_s_new: Any, u_w_new: Any, res: Any,
                  work: Any) -> int:
