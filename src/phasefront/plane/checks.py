@@ -17,6 +17,10 @@ from .phases import critical_shear_modulus
 
 __all__ = ["check_physics"]
 
+#: ``warnings.warn``'s stack level from :meth:`PlaneModel._warn` through this module to the
+#: code that built the model (``_warn`` → ``check_physics`` → ``_check_physics`` → ``__init__``).
+STACK = 5
+
 
 def check_physics(model: Any, stored: Any) -> None:
     """Warn (``model._warn``) when ``material.shear_modulus`` makes the volumetric energy
@@ -31,10 +35,10 @@ def check_physics(model: Any, stored: Any) -> None:
     if float(mat.shear_modulus) > model.shear_limit[0]:
         text = excessive_shear_modulus(model.scene)
         if text is not None:
-            model._warn(text)
+            model._warn(text, STACK)
     relaxed = unstressed_start(model.scene)
     if relaxed is not None:
-        model._warn(relaxed)
+        model._warn(relaxed, STACK)
     #: Interface width δ = [λ] √(κ/(2 max ΔW)) of the uniaxial energy φ (m); 0 if convex.
     model.delta = 0.0
     if model.maxwell.lam_L is None:
@@ -43,10 +47,10 @@ def check_physics(model: Any, stored: Any) -> None:
 
     uniform = missing_nucleation_site(model.scene)
     if uniform is not None:
-        model._warn(uniform)
+        model._warn(uniform, STACK)
     if mat.capillarity == 0.0:
         model._warn("material.capillarity = 0: viscosity only; the front runs near the spinodal "
-                    "pressure, not at the transformation pressure p_t (physics.md §4)")
+                    "pressure, not at the transformation pressure p_t (physics.md §4)", STACK)
         return
     from ..column.model import interface_width
 
@@ -63,4 +67,4 @@ def check_physics(model: Any, stored: Any) -> None:
         model._warn(f"geometry.elements: the interface (width δ = {model.delta:.3g} m) is "
                     f"under-resolved by the element height h = {h:.3g} m > δ/4 across the "
                     "front; fronts may be pinned or slowed "
-                    f"(physics.md §4) — use at least {n_need} elements along the height")
+                    f"(physics.md §4) — use at least {n_need} elements along the height", STACK)

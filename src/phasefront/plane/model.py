@@ -209,9 +209,9 @@ class PlaneModel:
         return het.amplitude * random_field(self.geo.xq.reshape(-1, 2), ell,
                                             het.seed).reshape(ne, nq)
 
-    def _warn(self, message: str) -> None:
+    def _warn(self, message: str, stacklevel: int = 4) -> None:
         self.warnings.append(message)
-        warnings.warn(message, stacklevel=4)
+        warnings.warn(message, stacklevel=stacklevel)
 
     def _check_physics(self, stored: Any) -> None:
         """The scene's physics warnings and ``shear_limit``, ``delta`` (:mod:`.checks`)."""
