@@ -73,3 +73,19 @@ def test_the_hermite_reference_column_refuses_bdf3() -> None:
     with warnings.catch_warnings(), pytest.raises(SceneError, match="numerics.scheme.*P1 column"):
         warnings.simplefilter("ignore", UserWarning)  # a coarse mesh's resolution warning
         HermiteColumnModel(scene)
+
+
+def test_cubic_predictor_is_exact_on_cubics() -> None:
+    from phasefront.column.bdf import cubic_extrapolation
+
+    dt, dt_n, dt_n1, dt_n2 = 0.7, 0.3, 0.45, 0.2
+    t = 2.0
+    ts = (t - dt, t - dt - dt_n, t - dt - dt_n - dt_n1, t - dt - dt_n - dt_n1 - dt_n2)
+    f = lambda s: 0.4 - s + 0.25 * s * s - 0.1 * s ** 3  # noqa: E731
+    w = cubic_extrapolation(dt, dt_n, dt_n1, dt_n2)
+    assert sum(wj * f(tj) for wj, tj in zip(w, ts)) == pytest.approx(f(t), rel=1e-13)
+    np.testing.assert_allclose(cubic_extrapolation(1.0, 1.0, 1.0, 1.0), (4.0, -6.0, 4.0, -1.0))
+    if available():
+        from phasefront.column import _step_kernel as k
+
+        assert k.cubic_extrapolation(dt, dt_n, dt_n1, dt_n2) == w

@@ -361,7 +361,8 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
 
 @numba.njit(**_NJ)
 def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               lam_prev2: Any, dt_n1: float, disp: bool, cval: float, P_n: float, d_n: float,
+               lam_prev2: Any, dt_n1: float, lam_prev3: Any, dt_n2: float, disp: bool,
+               cval: float, P_n: float, d_n: float,
                lam_s: Any, has_res: bool, window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
                kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
                knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any,
@@ -378,7 +379,8 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
     lam_star, dt_eff, tol, guess, moved, lower = step_setup(
-        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, disp, cval, d_n, window,
+        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, lam_prev3, dt_n2, disp,
+        cval, d_n, window,
         lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, 2.0)
     fpn = np.empty(11)
     fpn[0], fpn[1], fpn[2], fpn[3], fpn[4], fpn[5] = h, kappa, eta, dt_eff, p_f, w

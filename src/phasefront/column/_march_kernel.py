@@ -77,7 +77,8 @@ def control_value(t: float, mode: int, ct: Any, cv: Any, offset: float) -> float
 
 @numba.njit(**_NJ)
 def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float,
-                 bdf2: bool, lam_prev2: Any, dt_n1: float, disp: bool, cval: float,
+                 bdf2: bool, lam_prev2: Any, dt_n1: float, lam_prev3: Any, dt_n2: float,
+                 disp: bool, cval: float,
                  p_n: Any, u_n: Any, d_n: float, lam_s: Any, has_res: bool, window: bool,
                  lam_H: float, lam_L: float, shift: Any, has_shift: bool, u_w: Any, m: Any, kd: Any, fp: Any, fj: Any,
                  max_iter: int, kinds: Any, params: Any, factors: Any, knots: Any, coefs: Any,
@@ -93,7 +94,8 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
     lam_star, dt_eff, tol, guess, moved, lower = step_setup(
-        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, disp, cval, d_n, window,
+        lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, lam_prev3, dt_n2, disp,
+        cval, d_n, window,
         lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, fj[3])
     fpj = np.empty(14)
     fpj[0], fpj[1], fpj[2], fpj[3], fpj[4], fpj[5], fpj[6] = h, kappa, eta, dt_eff, p_f, w, p_scale
@@ -242,17 +244,20 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         # BDF3 (order 3) once three levels exist: Δt_{n−1} = the previous level's step
         dt_n1 = S[pv, DT] if order == 3 and nlev >= 3 else 0.0
         lam_prev2 = Lr[pv2] if dt_n1 > 0.0 else lam_n
+        # its cubic predictor once four levels exist: Δt_{n−2} = S[pv2, DT]
+        dt_n2 = S[pv2, DT] if dt_n1 > 0.0 and nlev >= 4 else 0.0
+        lam_prev3 = Lr[(head + NRING - 3) % NRING] if dt_n2 > 0.0 else lam_n
         if has_uw:
             c = janssen_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, lam_prev2, dt_n1,
-                             disp, cval, Pr[head],
+                             lam_prev3, dt_n2, disp, cval, Pr[head],
                              Ur[head], S[head, D], LSr[head], has_res, window, fj[4], fj[5],
                              shift, has_shift, UWr[head], m, kd, fp, fj, max_it, kinds, params,
                              factors, knots, coefs, Lr[tr], Pr[tr], Ur[tr], LSr[tr], UWr[tr],
                              res, jw)
             wall = res[7]
         else:
-            c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, lam_prev2, dt_n1, disp,
-                           cval, S[head, P],
+            c = fused_step(lam_n, lam_prev, has_prev, dt_n, dts, bdf2, lam_prev2, dt_n1,
+                           lam_prev3, dt_n2, disp, cval, S[head, P],
                            S[head, D], LSr[head], has_res, window, fj[4], fj[5], shift,
                            has_shift, m, kd, fp, max_it, kinds, params, factors, knots, coefs,
                            Lr[tr], Ur[tr], LSr[tr], res, W)

@@ -20,7 +20,7 @@ from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_poin
 
 __all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "step_setup", "advance",
            "diagnostics", "diagnostics_from", "milne", "bdf3_coefficients",
-           "quadratic_extrapolation"]
+           "quadratic_extrapolation", "cubic_extrapolation"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -212,14 +212,33 @@ def quadratic_extrapolation(dt: float, dt_n: float, dt_n1: float) -> tuple[float
 
 
 @numba.njit(**_NJ)
+def cubic_extrapolation(dt: float, dt_n: float, dt_n1: float,
+                        dt_n2: float) -> tuple[float, float, float, float]:
+    """Weights of ``λ_n … λ_{n−3}`` in the cubic extrapolation to ``t_n + Δt``
+    (:func:`phasefront.column.bdf.cubic_extrapolation`, same operations)."""
+    a = dt
+    b = a + dt_n
+    c = b + dt_n1
+    e = c + dt_n2
+    s1 = dt_n
+    s2 = s1 + dt_n1
+    s3 = s2 + dt_n2
+    q = dt_n1 + dt_n2
+    return ((b * c * e) / (s1 * s2 * s3), -(a * c * e) / (s1 * dt_n1 * q),
+            (a * b * e) / (s2 * dt_n1 * dt_n2), -(a * b * c) / (s3 * q * dt_n2))
+
+
+@numba.njit(**_NJ)
 def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float, bdf2: bool,
-               lam_prev2: Any, dt_n1: float, disp: bool, cval: float, d_n: float,
+               lam_prev2: Any, dt_n1: float, lam_prev3: Any, dt_n2: float, disp: bool,
+               cval: float, d_n: float,
                window: bool, lam_H: float, lam_L: float, h: float, kappa: float, eta: float,
                p_scale: float, ntol: float, lo: float, hi: float, L: float,
                two: float) -> tuple[Any, float, float, Any, bool, Any]:
     """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
     computes it: the history point ``(λ*, Δt*)`` (BDF3 from ``λ_n, λ_{n−1}, λ_{n−2}`` when
-    ``dt_n1 = t_{n−1} − t_{n−2} > 0``, else BDF2 with ω = Δt/Δt_n, backward Euler on the
+    ``dt_n1 = t_{n−1} − t_{n−2} > 0`` (its predictor cubic with ``λ_{n−3}`` when
+    ``dt_n2 > 0``), else BDF2 with ω = Δt/Δt_n, backward Euler on the
     first step; :meth:`.model.ColumnModel.history_point`), the Newton tolerance with its
     round-off floor, the predictor (uniform
     compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
@@ -255,7 +274,12 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         for i in range(n):
             guess[i] = lam_n[i] - (cval - d_n) / L
         moved = True
-    if dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3: the quadratic through the last three
+    if dt_n2 > 0.0 and dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3: the cubic (four states)
+        g0, g1, g2, g3 = cubic_extrapolation(dt, dt_n, dt_n1, dt_n2)
+        for i in range(n):
+            guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i] + g3 * lam_prev3[i]
+        moved = True
+    elif dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3's second step: the quadratic
         g0, g1, g2 = quadratic_extrapolation(dt, dt_n, dt_n1)
         for i in range(n):
             guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i]

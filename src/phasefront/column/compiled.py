@@ -218,14 +218,18 @@ def error_estimate(model: Any, new: dict, old: dict, older: dict | None) -> floa
                                 y3, dt2))
 
 
-def _bdf3_inputs(model: Any, state: dict) -> tuple[Any, float]:
-    """``(λ_{n−2}, Δt_{n−1})`` for a BDF3 step from ``state`` (``Δt_{n−1} = 0``: not BDF3,
-    the kernels' history point is then BDF2's or backward Euler's)."""
+def _bdf3_inputs(model: Any, state: dict) -> tuple[Any, float, Any, float]:
+    """``(λ_{n−2}, Δt_{n−1}, λ_{n−3}, Δt_{n−2})`` for a BDF3 step from ``state``
+    (``Δt_{n−1} = 0``: not BDF3, the kernels' history point is then BDF2's or backward
+    Euler's; ``Δt_{n−2} = 0``: the quadratic predictor instead of the cubic)."""
     if model.order == 3 and "lam_prev2" in state and "u_prev2" in state:
         dt_n1 = float(state.get("dt_prev", 0.0))
         if dt_n1 > 0.0:
-            return state["lam_prev2"], dt_n1
-    return state["lam"], 0.0
+            dt_n2 = float(state.get("dt_prev2", 0.0)) if "lam_prev3" in state else 0.0
+            if dt_n2 > 0.0:
+                return state["lam_prev2"], dt_n1, state["lam_prev3"], dt_n2
+            return state["lam_prev2"], dt_n1, state["lam"], 0.0
+    return state["lam"], 0.0, state["lam"], 0.0
 
 
 def diagnostics(model: Any, state: dict) -> dict[str, float]:
@@ -266,9 +270,10 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
     lam_s_new = np.empty(n if has_res else 1)
     res = np.empty(7)
     disp = control.kind == "displacement"
-    prev2, dt_n1 = _bdf3_inputs(model, state)
+    prev2, dt_n1, prev3, dt_n2 = _bdf3_inputs(model, state)
     code = kern.fused_step(lam_n, prev if prev is not None else lam_n, prev is not None,
-                           float(state["dt"]), float(dt), model.order >= 2, prev2, dt_n1, disp,
+                           float(state["dt"]), float(dt), model.order >= 2, prev2, dt_n1,
+                           prev3, dt_n2, disp,
                            float(control.value), float(state["P"]), float(state["d"]),
                            lam_s if lam_s is not None else _zeros(n), has_res, window,
                            mx.lam_H if mx is not None else 0.0,
@@ -315,10 +320,10 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
     lam_s_new = np.empty(n)
     res = np.empty(8)
     fj = np.array([model.c, model.slip, PUSH_SCALE * model.p_scale, 2.0])
-    prev2, dt_n1 = _bdf3_inputs(model, state)
+    prev2, dt_n1, prev3, dt_n2 = _bdf3_inputs(model, state)
     code = kern.janssen_step(state["lam"], prev if prev is not None else state["lam"],
                              prev is not None, float(state["dt"]), float(dt), model.order >= 2,
-                             prev2, dt_n1, control.kind == "displacement", float(control.value), state["p"],
+                             prev2, dt_n1, prev3, dt_n2, control.kind == "displacement", float(control.value), state["p"],
                              state["u"], float(state["d"]),
                              lam_s if lam_s is not None else _zeros(n), has_res,
                              model.p_f > 0.0 and mx is not None,

@@ -154,6 +154,7 @@ class ColumnMarch:
             out["lam_prev2"] = self.L[(slot - 2) % k].copy()
         if self.model.order == 3:  # bdf3_history of the level before
             out["dt_prev"] = float(self.S[(slot - 1) % k, 1]) if nlev - j >= 2 else 0.0
+            out["dt_prev2"] = float(self.S[(slot - 2) % k, 1]) if nlev - j >= 3 else 0.0
             if nlev - j >= 3:
                 out["u_prev2"] = self.U[(slot - 2) % k].copy()
             if nlev - j >= 4:

@@ -33,7 +33,7 @@ from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
 from .bdf import (EFFECTIVE_STEP_FACTOR, SCHEME_ORDER, bdf3_coefficients, bdf3_history,
-                  quadratic_extrapolation)
+                  cubic_extrapolation, quadratic_extrapolation)
 from . import compiled
 from .compiled import use_compiled
 from .frictionless import solve_frictionless_step
@@ -287,12 +287,18 @@ class ColumnModel:
         lam_star, u_star, dt_eff = self.history_point(state, dt)
         tol, max_it = self.newton_tolerance(dt_eff), self.scene.numerics.max_newton
         # Predictor: linear extrapolation of the last step (helps Newton along a moving front;
-        # BDF3: the quadratic through the last three, as its history point is cubic).
+        # BDF3: the cubic through the last four, the quadratic through three before that).
         guess_lam = lam_n
         if control.kind == "displacement":  # uniform compaction meeting the new ram position
             guess_lam = lam_n - (control.value - state["d"]) / g.length
-        if (self.order == 3 and state["dt"] > 0 and state.get("dt_prev", 0.0) > 0.0
-                and "lam_prev2" in state and "u_prev2" in state):  # BDF3: quadratic
+        bdf3 = (self.order == 3 and state["dt"] > 0 and state.get("dt_prev", 0.0) > 0.0
+                and "lam_prev2" in state and "u_prev2" in state)
+        if bdf3 and state.get("dt_prev2", 0.0) > 0.0 and "lam_prev3" in state:  # BDF3: cubic
+            g0, g1, g2, g3 = cubic_extrapolation(dt, state["dt"], state["dt_prev"],
+                                                 state["dt_prev2"])
+            guess_lam = (g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
+                         + g3 * state["lam_prev3"])
+        elif bdf3:  # BDF3's second step: the quadratic
             g0, g1, g2 = quadratic_extrapolation(dt, state["dt"], state["dt_prev"])
             guess_lam = g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
         elif state["dt"] > 0 and "lam_prev" in state:
