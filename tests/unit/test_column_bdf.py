@@ -45,7 +45,7 @@ def test_quadratic_predictor_is_exact_on_quadratics() -> None:
 
 @pytest.mark.skipif(not available(), reason="numba is not installed")
 def test_compiled_twins_compute_the_same_numbers() -> None:
-    from phasefront.column import _step_kernel as k
+    from phasefront.column import _bdf_kernel as k
 
     assert k.bdf3_coefficients(*STEPS) == bdf3_coefficients(*STEPS)
     assert k.quadratic_extrapolation(*STEPS) == quadratic_extrapolation(*STEPS)
@@ -86,6 +86,6 @@ def test_cubic_predictor_is_exact_on_cubics() -> None:
     assert sum(wj * f(tj) for wj, tj in zip(w, ts)) == pytest.approx(f(t), rel=1e-13)
     np.testing.assert_allclose(cubic_extrapolation(1.0, 1.0, 1.0, 1.0), (4.0, -6.0, 4.0, -1.0))
     if available():
-        from phasefront.column import _step_kernel as k
+        from phasefront.column import _bdf_kernel as k
 
         assert k.cubic_extrapolation(dt, dt_n, dt_n1, dt_n2) == w

@@ -32,7 +32,7 @@ def bdf3_coefficients(dt: float, dt_n: float, dt_n1: float) -> tuple[float, floa
     with ``a = Δt``, ``b = a + Δt_n``, ``c = b + Δt_{n−1}`` (the distances back from ``t``),
     ``c₀ = 1/a + 1/b + 1/c``, ``c₁ = −bc/(a(b−a)(c−a))``, ``c₂ = ac/(b(b−a)(c−b))``,
     ``c₃ = −ab/(c(c−a)(c−b))``; constant steps: ``(11/6, −3, 3/2, −1/3)/Δt``. The compiled twin
-    is :func:`._step_kernel.bdf3_coefficients` (same operations)."""
+    is :func:`._bdf_kernel.bdf3_coefficients` (same operations)."""
     a = dt
     b = a + dt_n
     c = b + dt_n1

@@ -210,7 +210,8 @@ class ColumnModel:
         if (self.order == 3 and state.get("dt_prev", 0.0) > 0.0 and "lam_prev2" in state
                 and "u_prev2" in state):
             c0, c1, c2, c3 = bdf3_coefficients(dt, state["dt"], state["dt_prev"])
-            lam_star = -(c1 * state["lam"] + c2 * state["lam_prev"] + c3 * state["lam_prev2"]) / c0
+            lam_star = -(c1 * state["lam"] + c2 * state["lam_prev"]
+                         + c3 * state["lam_prev2"]) / c0
             u_star = -(c1 * state["u"] + c2 * state["u_prev"] + c3 * state["u_prev2"]) / c0
             return lam_star, u_star, 1.0 / c0
         w = dt / state["dt"]
