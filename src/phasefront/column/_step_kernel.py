@@ -16,6 +16,7 @@ from typing import Any
 import numba
 import numpy as np
 
+from ..stepping.time_error import cubic_weights
 from ._bdf_kernel import bdf3_coefficients, cubic_extrapolation, quadratic_extrapolation
 from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
 
@@ -23,6 +24,9 @@ __all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "step_setu
            "diagnostics", "diagnostics_from", "milne"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
+
+#: BDF3's Milne weights, the numpy path's function compiled (one definition for both paths)
+_cubic_weights = numba.njit(**_NJ)(cubic_weights)
 
 
 @numba.njit(**_NJ)
@@ -403,24 +407,8 @@ def milne(y: Any, t: float, y0: Any, t0: float, y1: Any, dt0: float, y2: Any, dt
     acc = 0.0
     wsum = 0.0
     if dt2 > 0.0:
-        t1 = t0 - dt0
-        t2 = t1 - dt1
-        t3 = t2 - dt2
-        k1 = (t - t0) * (t - t2) * (t - t3) / ((t1 - t0) * (t1 - t2) * (t1 - t3))
-        k2 = (t - t0) * (t - t1) * (t - t3) / ((t2 - t0) * (t2 - t1) * (t2 - t3))
-        k3 = (t - t0) * (t - t1) * (t - t2) / ((t3 - t0) * (t3 - t1) * (t3 - t2))
-        for i in range(n):
-            e = 3.0 / 25.0 * abs((y[i] - y0[i]) - (k1 * (y1[i] - y0[i]) + k2 * (y2[i] - y0[i])
-                                                   + k3 * (y3[i] - y0[i])))
-            if rms:
-                acc += w[i] * e * e
-                wsum += w[i]
-            elif not e <= acc:
-                acc = e
-        if rms:
-            return math.sqrt(acc / wsum)
-        return acc
-    if bdf2:
+        k1, k2, k3 = _cubic_weights(t, t0, dt0, dt1, dt2)
+    elif bdf2:
         tm = t0 - dt0
         tmm = tm - dt1
         l0 = (t - tm) * (t - tmm) / ((t0 - tm) * (t0 - tmm))
@@ -431,7 +419,10 @@ def milne(y: Any, t: float, y0: Any, t0: float, y1: Any, dt0: float, y2: Any, dt
         fac = dt / (dt + dt0)
         rat = dt / dt0
     for i in range(n):
-        if bdf2:
+        if dt2 > 0.0:
+            e = 3.0 / 25.0 * abs((y[i] - y0[i]) - (k1 * (y1[i] - y0[i]) + k2 * (y2[i] - y0[i])
+                                                   + k3 * (y3[i] - y0[i])))
+        elif bdf2:
             e = 2.0 / 11.0 * abs(y[i] - (l0 * y0[i] + lm * y1[i] + lmm * y2[i]))
         else:
             e = fac * abs(y[i] - (y0[i] + rat * (y0[i] - y1[i])))

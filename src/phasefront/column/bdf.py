@@ -31,8 +31,8 @@ def bdf3_coefficients(dt: float, dt_n: float, dt_n1: float) -> tuple[float, floa
     """``(c₀, c₁, c₂, c₃)`` (1/s) of the BDF3 rate for the steps ``Δt``, ``Δt_n``, ``Δt_{n−1}``:
     with ``a = Δt``, ``b = a + Δt_n``, ``c = b + Δt_{n−1}`` (the distances back from ``t``),
     ``c₀ = 1/a + 1/b + 1/c``, ``c₁ = −bc/(a(b−a)(c−a))``, ``c₂ = ac/(b(b−a)(c−b))``,
-    ``c₃ = −ab/(c(c−a)(c−b))``; constant steps: ``(11/6, −3, 3/2, −1/3)/Δt``. The compiled twin
-    is :func:`._bdf_kernel.bdf3_coefficients` (same operations)."""
+    ``c₃ = −ab/(c(c−a)(c−b))``; constant steps: ``(11/6, −3, 3/2, −1/3)/Δt``. The compiled path
+    runs this function compiled by numba (:mod:`._bdf_kernel`)."""
     a = dt
     b = a + dt_n
     c = b + dt_n1

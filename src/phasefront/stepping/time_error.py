@@ -23,12 +23,28 @@ from numpy.typing import NDArray
 
 from .model import State
 
-__all__ = ["ERROR_NORMS", "milne_error", "reduce_error", "step_error"]
+__all__ = ["ERROR_NORMS", "cubic_weights", "milne_error", "reduce_error", "step_error"]
 
 FloatArray = NDArray[np.float64]
 
 #: The values of ``numerics.error_norm``.
 ERROR_NORMS = ("max", "rms")
+
+
+def cubic_weights(t: float, t0: float, dt0: float, dt1: float,
+                  dt2: float) -> tuple[float, float, float]:
+    """Lagrange weights ``(k₁, k₂, k₃)`` of ``y1, y2, y3`` in the cubic extrapolation to ``t``
+    through ``t0, t0 − dt0, … − dt1, … − dt2`` (BDF3's Milne predictor). The weights sum to 1,
+    so the extrapolation is written on the increments from ``y0``, which cancel less (the
+    weights are ~4, −6, 4, −1 at constant steps). The compiled estimate
+    (:func:`phasefront.column._step_kernel.milne`) compiles this function itself."""
+    t1 = t0 - dt0
+    t2 = t1 - dt1
+    t3 = t2 - dt2
+    k1 = (t - t0) * (t - t2) * (t - t3) / ((t1 - t0) * (t1 - t2) * (t1 - t3))
+    k2 = (t - t0) * (t - t1) * (t - t3) / ((t2 - t0) * (t2 - t1) * (t2 - t3))
+    k3 = (t - t0) * (t - t1) * (t - t2) / ((t3 - t0) * (t3 - t1) * (t3 - t2))
+    return k1, k2, k3
 
 
 def milne_error(y: FloatArray, t: float, y0: FloatArray, t0: float, y1: FloatArray,
@@ -44,14 +60,7 @@ def milne_error(y: FloatArray, t: float, y0: FloatArray, t0: float, y1: FloatArr
     """
     if (y3 is not None and dt2 is not None and dt2 > 0.0 and y2 is not None
             and dt1 is not None and dt1 > 0.0):
-        t1 = t0 - dt0
-        t2 = t1 - dt1
-        t3 = t2 - dt2
-        # the cubic's Lagrange weights sum to 1: written on the increments from y0, which
-        # cancel less (its weights are ~4, −6, 4, −1 at constant steps)
-        k1 = (t - t0) * (t - t2) * (t - t3) / ((t1 - t0) * (t1 - t2) * (t1 - t3))
-        k2 = (t - t0) * (t - t1) * (t - t3) / ((t2 - t0) * (t2 - t1) * (t2 - t3))
-        k3 = (t - t0) * (t - t1) * (t - t2) / ((t3 - t0) * (t3 - t1) * (t3 - t2))
+        k1, k2, k3 = cubic_weights(t, t0, dt0, dt1, dt2)
         return 3.0 / 25.0 * np.abs((y - y0) - (k1 * (y1 - y0) + k2 * (y2 - y0)
                                                + k3 * (y3 - y0)))
     if y2 is not None and dt1 is not None and dt1 > 0.0:
