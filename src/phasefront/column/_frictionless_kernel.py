@@ -24,6 +24,7 @@ import numba
 import numpy as np
 
 from ._energy_kernel import energy_arrays, stress_point
+from ._predictor_kernel import choice
 from ._step_kernel import advance, step_setup
 from .newton import MERIT_NOISE
 
@@ -366,22 +367,25 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
                lam_s: Any, has_res: bool, window: bool, lam_H: float, lam_L: float, shift: Any, has_shift: bool, m: Any,
                kd: Any, fp: Any, max_iter: int, kinds: Any, params: Any, factors: Any,
                knots: Any, coefs: Any, lam: Any, u: Any, lam_s_new: Any, res: Any,
-               W: Any) -> int:
+               W: Any, follow: float) -> int:
     """One whole frictionless step of :meth:`.model.ColumnModel.step` (history point, Newton
     tolerance, predictor, projection, Newton with its retry from ``λ_n``, the energy budget
     and the internal variables), for the compiled path's per-step cost; BDF3 when
-    ``dt_n1 > 0`` (:func:`._step_kernel.step_setup`). ``fp = [h, κ, η, p_f,
-    w, p_scale, newton_tol, λ_lo, λ_hi, L]``. Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
-    viscous, resistance, iterations, max|r|, Δt*]``; returns the reason code (0 converged,
-    6: a non-finite new state). ``W``: :func:`frictionless_newton`'s work array
+    ``dt_n1 > 0`` (:func:`._step_kernel.step_setup`); Newton starts from the front-following
+    guess when ``follow`` is 1 and it applies (:mod:`.predictor`). ``fp = [h, κ, η, p_f,
+    w, p_scale, newton_tol, λ_lo, λ_hi, L, λ_mid, δ/h]`` (the last two: the front-following
+    predictor's, :mod:`.predictor`). Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
+    viscous, resistance, iterations, max|r|, Δt*, follow for the next step]``; returns the
+    reason code (0 converged, 6: a non-finite new state). ``W``: :func:`frictionless_newton`'s work array
     (``(NWORK, N + 1)``; its energy rows then hold ``φ, φ', φ''`` of ``λ`` when converged)."""
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
-    lam_star, dt_eff, tol, guess, moved, lower = step_setup(
+    lam_star, dt_eff, tol, guess, moved, lower, alt, applied = step_setup(
         lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, lam_prev3, dt_n2, disp,
         cval, d_n, window,
-        lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, 2.0)
+        lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, 2.0, fp[10], fp[11])
+    start = alt if applied and follow > 0.5 else guess  # the predictor the last step chose
     fpn = np.empty(11)
     fpn[0], fpn[1], fpn[2], fpn[3], fpn[4], fpn[5] = h, kappa, eta, dt_eff, p_f, w
     fpn[6], fpn[7], fpn[8], fpn[9], fpn[10] = p_scale, tol, lo, hi, cval
@@ -394,10 +398,8 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         if attempt == 1:
             if code == 0 or not moved:
                 break
-            for i in range(n):
-                guess[i] = lam_n[i]
         for i in range(n):
-            z0[i] = guess[i]
+            z0[i] = start[i] if attempt == 0 else lam_n[i]
         z0[n] = P_n if disp else cval
         if disp:  # project onto the constraint, as the numpy path
             acc = 0.0
@@ -414,10 +416,13 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     res[4] = its
     res[5] = rmax
     res[6] = dt_eff
+    res[7] = follow
     if code != 0:
         return code
     for i in range(n):
         lam[i] = out[i]
+    if applied:  # which predictor was closer, for the next step (.predictor.choice)
+        res[7] = choice(guess, alt, lam, follow)
     P = out[n] if disp else cval
     if disp:
         d = cval

@@ -38,7 +38,7 @@ NRING = 5
 #: ``iv`` entries
 HEAD, NLEV, STEP, REJ, FAIL, NEWTON, OUT_I, JUST = range(8)
 #: ``S`` columns (scalars of a level)
-T, DT, D, P, WORK, VISC, WALL, RESIST = range(8)
+T, DT, D, P, WORK, VISC, WALL, RESIST, FOLLOW = range(9)
 #: return codes of :func:`march`
 BUDGET, OUTPUT, COMPLETED, MAX_STEPS, FAILED = range(5)
 #: the history row, in the driver's column order (``time``, ``dt``, the model's diagnostics,
@@ -93,10 +93,12 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
-    lam_star, dt_eff, tol, guess, moved, lower = step_setup(
+    # width 0: the pointwise predictor (with wall friction the front-following one measured
+    # more Newton iterations, see :mod:`.predictor`)
+    lam_star, dt_eff, tol, guess, moved, lower, _, _ = step_setup(
         lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, lam_prev3, dt_n2, disp,
         cval, d_n, window,
-        lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, fj[3])
+        lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, fj[3], fp[10], 0.0)
     fpj = np.empty(14)
     fpj[0], fpj[1], fpj[2], fpj[3], fpj[4], fpj[5], fpj[6] = h, kappa, eta, dt_eff, p_f, w, p_scale
     fpj[7], fpj[8], fpj[9], fpj[10] = tol, lo, hi, cval
@@ -260,7 +262,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
                            lam_prev3, dt_n2, disp, cval, S[head, P],
                            S[head, D], LSr[head], has_res, window, fj[4], fj[5], shift,
                            has_shift, m, kd, fp, max_it, kinds, params, factors, knots, coefs,
-                           Lr[tr], Ur[tr], LSr[tr], res, W)
+                           Lr[tr], Ur[tr], LSr[tr], res, W, S[head, FOLLOW])
             wall = 0.0
         its = res[4]
         resid = res[5]
@@ -329,6 +331,7 @@ def march(Lr: Any, Ur: Any, Pr: Any, LSr: Any, UWr: Any, S: Any, iv: Any, fv: An
         st = S[tr]
         st[T], st[DT], st[D], st[P], st[WORK] = t_new, dts, dn, Pn, work
         st[VISC], st[WALL], st[RESIST] = visc, wall, resist
+        st[FOLLOW] = S[head, FOLLOW] if has_uw else res[7]
         iv[HEAD] = tr
         for i in range(n):
             d2_head[i] = e2[i]

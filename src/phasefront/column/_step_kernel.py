@@ -19,6 +19,7 @@ import numpy as np
 from ..stepping.time_error import cubic_weights
 from ._bdf_kernel import bdf3_coefficients, cubic_extrapolation, quadratic_extrapolation
 from ._energy_kernel import clip_between_point, energy_arrays, rounded_clip_point
+from ._predictor_kernel import comoving_into
 
 __all__ = ["spinodal_limit", "spinodal_from", "spinodal_offdiagonal", "step_setup", "advance",
            "diagnostics", "diagnostics_from", "milne"]
@@ -193,15 +194,18 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
                cval: float, d_n: float,
                window: bool, lam_H: float, lam_L: float, h: float, kappa: float, eta: float,
                p_scale: float, ntol: float, lo: float, hi: float, L: float,
-               two: float) -> tuple[Any, float, float, Any, bool, Any]:
+               two: float, level: float,
+               width: float) -> tuple[Any, float, float, Any, bool, Any, Any, bool]:
     """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
     computes it: the history point ``(λ*, Δt*)`` (BDF3 from ``λ_n, λ_{n−1}, λ_{n−2}`` when
     ``dt_n1 = t_{n−1} − t_{n−2} > 0`` (its predictor cubic with ``λ_{n−3}`` when
     ``dt_n2 > 0``), else BDF2 with ω = Δt/Δt_n, backward Euler on the
     first step; :meth:`.model.ColumnModel.history_point`), the Newton tolerance with its
     round-off floor, the predictor (uniform
-    compaction to the new ram position, then linear extrapolation of the last step; ``λ_n`` if
-    it leaves the domain) and whether it moved, and the resistance's lower bound ``−χ(λ_n)``.
+    compaction to the new ram position, then the linear, quadratic or cubic extrapolation;
+    ``λ_n`` if it leaves the domain) and whether it moved, the resistance's lower bound
+    ``−χ(λ_n)``, and the front-following guess ``alt`` with whether it applies
+    (:mod:`._predictor_kernel`; ``level = λ_mid``, ``width = δ/h``, 0: off).
     ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
     ``x ** 2`` does; a literal 2 compiles to ``x * x``, which differs from it by an ulp now and
     then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
@@ -233,33 +237,52 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         for i in range(n):
             guess[i] = lam_n[i] - (cval - d_n) / L
         moved = True
+    nlev = 0
+    g0 = g1 = g2 = g3 = 0.0
     if dt_n2 > 0.0 and dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3: the cubic (four states)
         g0, g1, g2, g3 = cubic_extrapolation(dt, dt_n, dt_n1, dt_n2)
         for i in range(n):
             guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i] + g3 * lam_prev3[i]
         moved = True
+        nlev = 4
     elif dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3's second step: the quadratic
         g0, g1, g2 = quadratic_extrapolation(dt, dt_n, dt_n1)
         for i in range(n):
             guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i]
         moved = True
+        nlev = 3
     elif dt_n > 0 and has_prev:
+        w = dt / dt_n
         for i in range(n):
-            guess[i] = lam_n[i] + (dt / dt_n) * (lam_n[i] - lam_prev[i])
+            guess[i] = lam_n[i] + w * (lam_n[i] - lam_prev[i])
         moved = True
+        nlev = 2
+        g0, g1 = 1.0 + w, -w
+    alt = guess
+    applied = False
+    if nlev > 0 and width > 0.0:  # near a moving front: the extrapolation in its frame
+        alt = guess.copy()
+        applied = comoving_into(alt, nlev, lam_n, lam_prev, lam_prev2, lam_prev3, g0, g1, g2,
+                                g3, level, width, lam_H, lam_L)
     if moved:
         for i in range(n):
             if not (guess[i] > lo and guess[i] < hi):
                 moved = False
+                applied = False
                 for j in range(n):
                     guess[j] = lam_n[j]
+                break
+    if applied:
+        for i in range(n):
+            if not (alt[i] > lo and alt[i] < hi):
+                applied = False
                 break
     lower = np.zeros(n)
     if window:
         wd = 0.1 * (lam_L - lam_H)
         for i in range(n):
             lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
-    return lam_star, dt_eff, tol, guess, moved, lower
+    return lam_star, dt_eff, tol, guess, moved, lower, alt, applied
 
 
 @numba.njit(**_NJ)

@@ -32,6 +32,7 @@ from ..energy.base import Scaled, Sum
 from ..errors import SceneError
 from .bdf import EFFECTIVE_STEP_FACTOR, bdf3_history
 from .janssen import PUSH_SCALE
+from .predictor import STATE_KEY
 
 __all__ = ["available", "energy_table", "use_compiled", "EnergyTable", "REASONS"]
 
@@ -268,7 +269,7 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
     lam = np.empty(n)
     u = np.empty(n)
     lam_s_new = np.empty(n if has_res else 1)
-    res = np.empty(7)
+    res = np.empty(8)
     disp = control.kind == "displacement"
     prev2, dt_n1, prev3, dt_n2 = _bdf3_inputs(model, state)
     code = kern.fused_step(lam_n, prev if prev is not None else lam_n, prev is not None,
@@ -280,7 +281,8 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
                            mx.lam_L if mx is not None else 1.0,
                            sh if sh is not None else _zeros(n), sh is not None, g.weights,
                            model._kd, fp, model.scene.numerics.max_newton, *model.table, lam, u,
-                           lam_s_new, res, np.empty((kern.NWORK, n + 1)))
+                           lam_s_new, res, np.empty((kern.NWORK, n + 1)),
+                           float(state.get(STATE_KEY, 1.0)))
     its, resid = int(res[4]), float(res[5])
     if code != 0:
         return StepOutcome(None, False, its, REASONS[code] if code < 6 else "nan", resid)
@@ -292,7 +294,7 @@ def frictionless_step(model: Any, state: dict, t: float, dt: float, control: Any
         "viscous_dissipation": state["viscous_dissipation"] + visc,
         "wall_dissipation": state["wall_dissipation"],
         "resistance_dissipation": state["resistance_dissipation"] + resist,
-        "stored_energy0": state["stored_energy0"],
+        "stored_energy0": state["stored_energy0"], STATE_KEY: float(res[7]),
     }
     if lam_s is not None:
         new["lam_s"] = lam_s_new if has_res else lam_s
@@ -346,7 +348,7 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
         "viscous_dissipation": state["viscous_dissipation"] + float(res[2]),
         "wall_dissipation": state["wall_dissipation"] + float(res[7]),
         "resistance_dissipation": state["resistance_dissipation"] + float(res[3]),
-        "stored_energy0": state["stored_energy0"],
+        "stored_energy0": state["stored_energy0"], STATE_KEY: float(res[7]),
     }
     if lam_s is not None:
         new["lam_s"] = lam_s_new if has_res else lam_s

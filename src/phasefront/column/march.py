@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from ..stepping.driver import DriverState, StepControls
 from .compiled import REASONS, _module
 from .janssen import PUSH_SCALE
+from .predictor import STATE_KEY
 
 __all__ = ["ColumnMarch", "RowBlock"]
 
@@ -89,7 +90,7 @@ class ColumnMarch:
         shape = (self.kern.NRING, n)
         self.L, self.U, self.P = np.zeros(shape), np.zeros(shape), np.zeros(shape)
         self.LS, self.UW = np.zeros(shape), np.zeros(shape)
-        self.S = np.zeros((self.kern.NRING, 8))
+        self.S = np.zeros((self.kern.NRING, 9))
         self.iv = np.zeros(8, dtype=np.int64)
         self.fv = np.zeros(1)
         self.cuts = np.zeros((self.MAX_CUTS, 6))
@@ -122,7 +123,7 @@ class ColumnMarch:
         for j, s in ((0, st), (k - 1, old)):
             if s is None:
                 continue
-            self.S[j] = [float(s[name]) for name in _SCALARS]
+            self.S[j] = [float(s[name]) for name in _SCALARS] + [float(s.get(STATE_KEY, 1.0))]
             if self.has_ls:
                 self.LS[j] = s["lam_s"]
             if self.has_uw:
@@ -146,6 +147,8 @@ class ColumnMarch:
             out["u_prev"] = self.U[(slot - 1) % k].copy()
         out.update(ram_work=s[4], viscous_dissipation=s[5], wall_dissipation=s[6],
                    resistance_dissipation=s[7], stored_energy0=float(self.fj[7]))
+        if not self.has_uw:  # the frictionless step's choice of predictor (.predictor)
+            out[STATE_KEY] = s[8]
         if self.has_ls:
             out["lam_s"] = self.LS[slot].copy()
         if self.has_uw:

@@ -41,6 +41,7 @@ from .grid import Grid
 from .janssen import PUSH_SCALE, solve_janssen_step, wall_friction, wall_sign
 from .local import LocalLaw, rearrangement_window
 from .newton import NewtonResult
+from .predictor import STATE_KEY, choice, comoving_guess
 
 __all__ = ["ColumnModel", "wall_friction_coefficient", "interface_width"]
 
@@ -117,9 +118,14 @@ class ColumnModel:
             self.lam_mid = -np.inf
             self.delta = np.inf
         g = self.grid
+        #: the front-following predictor's interface width in elements (0: off; :mod:`.predictor`)
+        self.predictor_width = (self.delta / g.h if self.mx is not None
+                                and 0.0 < self.delta < np.inf else 0.0)
         self._fused_fp = np.array([g.h, self.kappa, self.eta, self.p_f, self.law.w,
                                    self.p_scale, sc.numerics.newton_tol, self.domain[0],
-                                   self.domain[1], g.length])
+                                   self.domain[1], g.length,
+                                   self.lam_mid if self.mx is not None else 0.0,
+                                   self.predictor_width])
         self.warnings: list[str] = []
         if self.mx is not None:
             self._check_physics()
@@ -177,6 +183,8 @@ class ColumnModel:
             "resistance_dissipation": 0.0,
         }
         state["stored_energy0"] = self.stored_energy(lam)
+        if self.c == 0.0:
+            state[STATE_KEY] = 1.0  # the first step near a front tries the front-following guess
         if self.c > 0.0:
             state["u_w"] = u.copy()  # wall friction not mobilised at t = 0
         if self.p_f > 0.0:
@@ -294,22 +302,38 @@ class ColumnModel:
             guess_lam = lam_n - (control.value - state["d"]) / g.length
         bdf3 = (self.order == 3 and state["dt"] > 0 and state.get("dt_prev", 0.0) > 0.0
                 and "lam_prev2" in state and "u_prev2" in state)
+        levels: list[Array] = []
+        weights: tuple[float, ...] = ()
         if bdf3 and state.get("dt_prev2", 0.0) > 0.0 and "lam_prev3" in state:  # BDF3: cubic
-            g0, g1, g2, g3 = cubic_extrapolation(dt, state["dt"], state["dt_prev"],
-                                                 state["dt_prev2"])
+            weights = cubic_extrapolation(dt, state["dt"], state["dt_prev"], state["dt_prev2"])
+            levels = [lam_n, state["lam_prev"], state["lam_prev2"], state["lam_prev3"]]
+            g0, g1, g2, g3 = weights
             guess_lam = (g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
                          + g3 * state["lam_prev3"])
         elif bdf3:  # BDF3's second step: the quadratic
-            g0, g1, g2 = quadratic_extrapolation(dt, state["dt"], state["dt_prev"])
+            weights = quadratic_extrapolation(dt, state["dt"], state["dt_prev"])
+            levels = [lam_n, state["lam_prev"], state["lam_prev2"]]
+            g0, g1, g2 = weights
             guess_lam = g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
         elif state["dt"] > 0 and "lam_prev" in state:
-            guess_lam = lam_n + (dt / state["dt"]) * (lam_n - state["lam_prev"])
-        if not np.all((guess_lam > self.domain[0]) & (guess_lam < self.domain[1])):
-            guess_lam = lam_n
+            w = dt / state["dt"]
+            weights, levels = (1.0 + w, -w), [lam_n, state["lam_prev"]]
+            guess_lam = lam_n + w * (lam_n - state["lam_prev"])
+        inside = self._inside
+        alt = guess_lam
+        if levels and self.c == 0.0 and self.predictor_width > 0.0:  # the extrapolation in
+            # the front's frame near a moving front (.predictor)
+            alt = comoving_guess(guess_lam, levels, weights, self.lam_mid, self.predictor_width,
+                                 self.mx.lam_H, self.mx.lam_L)
+        if not inside(guess_lam):
+            guess_lam = alt = lam_n
+        applied = alt is not guess_lam and inside(alt)
+        follow = float(state.get(STATE_KEY, 1.0))
         lower = self.resistance_lower(lam_n)
         if self.c == 0.0:
             lam_s = state.get("lam_s")
-            res = self._frictionless(lam_star, lam_s, guess_lam, state["P"], dt_eff, control,
+            start = alt if applied and follow > 0.5 else guess_lam  # as the last step chose
+            res = self._frictionless(lam_star, lam_s, start, state["P"], dt_eff, control,
                                      tol, max_it, lower)
             if not res.converged and guess_lam is not lam_n:
                 res = self._frictionless(lam_star, lam_s, lam_n, state["P"], dt_eff, control,
@@ -317,6 +341,8 @@ class ColumnModel:
             if not res.converged:
                 return StepOutcome(None, False, res.iterations, res.reason, res.residual)
             lam = res.z[: g.nodes]
+            if applied:
+                follow = choice(guess_lam, alt, lam, follow)
             P = float(res.z[g.nodes]) if control.kind == "displacement" else control.value
             d = g.integral(1.0 - lam) if control.kind == "pressure" else control.value
             p = np.full(g.nodes, P)
@@ -336,7 +362,12 @@ class ColumnModel:
             lam, p, u = res.z[0::3].copy(), res.z[1::3].copy(), res.z[2::3].copy()
             P, d = float(p[0]), float(u[0])
         new = self._advance(state, t, dt, lam, p, u, d, P)
+        if self.c == 0.0:
+            new[STATE_KEY] = follow
         return StepOutcome(new, True, res.iterations, "", res.residual)
+
+    def _inside(self, lam: Array) -> bool:
+        return bool(np.all((lam > self.domain[0]) & (lam < self.domain[1])))
 
     def _frictionless(self, lam_star: Array, lam_s: Array | None, guess: Array, P_guess: float,
                       dt_eff: float, control: Control, tol: float, max_it: int,
