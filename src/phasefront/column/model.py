@@ -32,8 +32,7 @@ from ..heterogeneity import random_field
 from ..scenes import Scene
 from ..stepping.model import Control, Frame, State, StepOutcome
 from ..stepping.time_error import step_error
-from .bdf import (EFFECTIVE_STEP_FACTOR, SCHEME_ORDER, bdf3_coefficients, bdf3_history,
-                  cubic_extrapolation, quadratic_extrapolation)
+from .bdf import EFFECTIVE_STEP_FACTOR, SCHEME_ORDER, bdf3_coefficients, bdf3_history
 from . import compiled
 from .compiled import use_compiled
 from .frictionless import solve_frictionless_step
@@ -41,7 +40,7 @@ from .grid import Grid
 from .janssen import PUSH_SCALE, solve_janssen_step, wall_friction, wall_sign
 from .local import LocalLaw, rearrangement_window
 from .newton import NewtonResult
-from .predictor import STATE_KEY, choice, comoving_guess
+from .predictor import STATE_KEY, choice, comoving_guess, pointwise_guess
 
 __all__ = ["ColumnModel", "wall_friction_coefficient", "interface_width"]
 
@@ -295,30 +294,10 @@ class ColumnModel:
         lam_n = state["lam"]
         lam_star, u_star, dt_eff = self.history_point(state, dt)
         tol, max_it = self.newton_tolerance(dt_eff), self.scene.numerics.max_newton
-        # Predictor: linear extrapolation of the last step (helps Newton along a moving front;
-        # BDF3: the cubic through the last four, the quadratic through three before that).
         guess_lam = lam_n
         if control.kind == "displacement":  # uniform compaction meeting the new ram position
             guess_lam = lam_n - (control.value - state["d"]) / g.length
-        bdf3 = (self.order == 3 and state["dt"] > 0 and state.get("dt_prev", 0.0) > 0.0
-                and "lam_prev2" in state and "u_prev2" in state)
-        levels: list[Array] = []
-        weights: tuple[float, ...] = ()
-        if bdf3 and state.get("dt_prev2", 0.0) > 0.0 and "lam_prev3" in state:  # BDF3: cubic
-            weights = cubic_extrapolation(dt, state["dt"], state["dt_prev"], state["dt_prev2"])
-            levels = [lam_n, state["lam_prev"], state["lam_prev2"], state["lam_prev3"]]
-            g0, g1, g2, g3 = weights
-            guess_lam = (g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
-                         + g3 * state["lam_prev3"])
-        elif bdf3:  # BDF3's second step: the quadratic
-            weights = quadratic_extrapolation(dt, state["dt"], state["dt_prev"])
-            levels = [lam_n, state["lam_prev"], state["lam_prev2"]]
-            g0, g1, g2 = weights
-            guess_lam = g0 * lam_n + g1 * state["lam_prev"] + g2 * state["lam_prev2"]
-        elif state["dt"] > 0 and "lam_prev" in state:
-            w = dt / state["dt"]
-            weights, levels = (1.0 + w, -w), [lam_n, state["lam_prev"]]
-            guess_lam = lam_n + w * (lam_n - state["lam_prev"])
+        guess_lam, levels, weights = pointwise_guess(state, dt, self.order, guess_lam)
         inside = self._inside
         alt = guess_lam
         if levels and self.c == 0.0 and self.predictor_width > 0.0:  # the extrapolation in

@@ -34,13 +34,16 @@ time_error`) are untouched. Measured (column, ``δ = L/200``, 1000 elements, BDF
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["INNER", "OUTER", "STATE_KEY", "crossing", "content", "sample", "comoving_guess",
-           "choice"]
+from .bdf import cubic_extrapolation, quadratic_extrapolation
+
+__all__ = ["INNER", "OUTER", "STATE_KEY", "pointwise_guess", "crossing", "content", "sample",
+           "comoving_guess", "choice"]
 
 Array = NDArray[np.float64]
 
@@ -49,6 +52,30 @@ INNER, OUTER = 3.0, 6.0
 #: the state entry that says which predictor the next step starts from (1.0: the
 #: front-following one, 0.0: the pointwise one); see :func:`choice`
 STATE_KEY = "front_following"
+
+
+def pointwise_guess(state: Mapping[str, Any], dt: float, order: int,
+                    base: Array) -> tuple[Array, list[Array], tuple[float, ...]]:
+    """The BDF predictor of the step ``t_n → t_n + dt`` from ``state``: the cubic through the
+    last four states (BDF3), the quadratic through three (BDF3's second step), the linear
+    extrapolation of the last step (BDF2, backward Euler); ``base`` (the first step) when
+    there is no history. Returns ``(guess, levels, weights)`` (``levels`` empty for ``base``);
+    :func:`._step_kernel.step_setup` computes the same numbers."""
+    lam_n = state["lam"]
+    bdf3 = (order == 3 and state["dt"] > 0 and state.get("dt_prev", 0.0) > 0.0
+            and "lam_prev2" in state and "u_prev2" in state)
+    if bdf3 and state.get("dt_prev2", 0.0) > 0.0 and "lam_prev3" in state:  # BDF3: cubic
+        g = cubic_extrapolation(dt, state["dt"], state["dt_prev"], state["dt_prev2"])
+        lv = [lam_n, state["lam_prev"], state["lam_prev2"], state["lam_prev3"]]
+        return g[0] * lv[0] + g[1] * lv[1] + g[2] * lv[2] + g[3] * lv[3], lv, g
+    if bdf3:  # BDF3's second step: the quadratic
+        g = quadratic_extrapolation(dt, state["dt"], state["dt_prev"])
+        lv = [lam_n, state["lam_prev"], state["lam_prev2"]]
+        return g[0] * lv[0] + g[1] * lv[1] + g[2] * lv[2], lv, g
+    if state["dt"] > 0 and "lam_prev" in state:
+        w = dt / state["dt"]
+        return lam_n + w * (lam_n - state["lam_prev"]), [lam_n, state["lam_prev"]], (1.0 + w, -w)
+    return base, [], ()
 
 
 def crossing(lam: Array, level: float) -> float:
