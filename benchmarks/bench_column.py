@@ -147,14 +147,20 @@ def frictionless(quick: bool, repeat: int, peers: list[str]) -> dict[str, Any]:
                              for rt in (1e-3, 1e-4, 2e-5)]
               + [(800, 5e-6), (1600, 2e-5), (1600, 5e-6)]
               + [(n, rt, "bdf3") for n in (100, 200, 400, 800) for rt in (1e-3, 1e-4, 2e-5)]
-              + [(800, 5e-6, "bdf3"), (1600, 5e-6, "bdf3")],
+              + [(800, 5e-6, "bdf3"), (1600, 5e-6, "bdf3")]
+              # between those: coarser meshes at looser rtol for the peers' loose levels
+              + [(n, rt, "bdf3") for n, rt in ((70, 3e-3), (80, 3e-3), (120, 5e-4), (140, 5e-4),
+                                               (160, 5e-4), (160, 1e-3), (250, 1e-4),
+                                               (300, 1e-4), (300, 2e-4))],
               "mol_scipy": [(50, 1e-4), (100, 1e-4), (200, 1e-4), (200, 1e-5), (400, 1e-5)],
               "fipy": [(100, 1e-3), (200, 1e-3)],
               "pypde": [(100, 1e-4), (200, 1e-4)]},
         "B": {"phasefront": [(n, rt) for n in (250, 500, 1000, 2000) for rt in (1e-3, 1e-4)]
               + [(2000, 2e-5), (4000, 1e-4)]
               + [(n, rt, "bdf3") for n in (500, 1000, 2000) for rt in (1e-3, 3e-4, 1e-4)]
-              + [(2000, 2e-5, "bdf3")],
+              + [(2000, 2e-5, "bdf3")]
+              + [(n, rt, "bdf3") for n, rt in ((600, 7e-4), (700, 5e-4), (800, 5e-4),
+                                               (800, 1e-3))],
               "mol_scipy": [(250, 1e-4), (500, 1e-4), (1000, 1e-4)],
               "fipy": [(500, 1e-3)],
               "pypde": []},

@@ -13,8 +13,7 @@ import phasefront as pf
 import phasefront.column.model as column_model
 from phasefront.column.bdf import cubic_extrapolation
 from phasefront.column.compiled import available
-from phasefront.column.predictor import (OUTER, choice, comoving_guess, content, crossing,
-                                         sample)
+from phasefront.column.predictor import OUTER, choice, comoving_guess, crossing, shifted
 
 LEVEL, WIDTH, JUMP = 0.9, 5.0, 0.1  # λ_mid, δ/h, [λ]/2 of the test profiles
 PHASES = (LEVEL - JUMP, LEVEL + JUMP)  # λ_H, λ_L
@@ -35,7 +34,7 @@ def _levels(n: int, s_new: float, speed: float, steps: tuple[float, ...]):
 
 
 def test_follows_a_travelling_wave() -> None:
-    """Exact for a travelling wave up to the interpolation: the H content (12δ around the
+    """Exact for a travelling wave up to the interpolation: the H content (24δ around the
     front) moves with the front to 1e-9 node (the aliasing of a sampled tanh is ~e^{−π² w});
     within 3δ of the front the guess is off from the wave by at most Σ|g_k| × the largest
     interpolation error of one level at the points it is read (measured against the analytic
@@ -46,14 +45,15 @@ def test_follows_a_travelling_wave() -> None:
     pointwise = sum(gk * lk for gk, lk in zip(g, levels))
     exact = _wave(xi, 90.3)
     guess = comoving_guess(pointwise, levels, g, LEVEL, WIDTH, *PHASES)
-    near = np.abs(xi - 90.3) <= 3 * WIDTH
     lo, hi = int(90.3 - 2 * OUTER * WIDTH), int(90.3 + 2 * OUTER * WIDTH)
-    c = [content(lk, lo, hi, *PHASES) for lk in levels]
-    for ck, tk in zip(c, true):
-        assert ck - c[0] == pytest.approx(tk - true[0], abs=1e-9)
-    # each term reads its level at i − 90.3 + s_k: the interpolation error there
-    interp = max(np.max(np.abs(sample(lk, xi[near] - 90.3 + tk) - _wave(xi[near] - 90.3 + tk, tk)))
+    for lk, tk in zip(levels, true):  # the H content's change: the displacement
+        moved = np.sum(levels[0][lo:hi] - lk[lo:hi]) / (2 * JUMP)
+        assert moved == pytest.approx(tk - true[0], abs=1e-9)
+    # each term reads its level at i + s_k − 90.3: the interpolation error there
+    a, b = int(90.3 - 3 * WIDTH), int(90.3 + 3 * WIDTH) + 1
+    interp = max(np.max(np.abs(shifted(lk, a, b, tk - 90.3) - _wave(xi[a:b] + tk - 90.3, tk)))
                  for lk, tk in zip(levels, true))
+    near = (xi >= a) & (xi < b)
     bound = sum(abs(gk) for gk in g) * interp
     err = np.max(np.abs(guess - exact)[near])
     assert err <= bound + 1e-8  # + the content's aliasing, amplified by Σ|g_k|
@@ -68,8 +68,11 @@ def test_off_where_it_does_not_apply() -> None:
     pointwise = sum(gk * lk for gk, lk in zip(g, levels))
     assert comoving_guess(pointwise, levels, g, LEVEL, 0.0, *PHASES) is pointwise  # width 0: off
     two = [lk.copy() for lk in levels]
-    two[2][150:] = 0.8  # a second front in one level
-    assert np.isnan(crossing(two[2], LEVEL))
+    two[0][190:] = 0.8  # a second front anywhere in λ_n
+    assert np.isnan(crossing(two[0], LEVEL))
+    assert comoving_guess(pointwise, two, g, LEVEL, WIDTH, *PHASES) is pointwise
+    two = [lk.copy() for lk in levels]
+    two[2][130:] = 0.8  # a second front within 12δ of it in an older level
     assert comoving_guess(pointwise, two, g, LEVEL, WIDTH, *PHASES) is pointwise
     # a front that jumped farther than 6δ between levels: not a travelling wave
     far, flev, fg = _levels(200, 90.3, 40.0, (0.8, 0.7, 0.9, 0.75))
@@ -96,7 +99,7 @@ def test_compiled_twin_is_bit_identical(nlev: int) -> None:
         b = pointwise.copy()
         pad = levels + [levels[0]] * (4 - nlev)
         ws = list(w) + [0.0] * (4 - nlev)
-        comoving_into(b, nlev, *pad, *ws, LEVEL, WIDTH, *PHASES)
+        comoving_into(b, nlev, *pad, *ws, LEVEL, WIDTH, *PHASES, np.empty(n))
         assert np.array_equal(a, b)
 
 

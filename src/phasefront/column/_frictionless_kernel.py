@@ -381,7 +381,7 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
-    lam_star, dt_eff, tol, guess, moved, lower, alt, applied = step_setup(
+    lam_star, dt_eff, tol, guess, moved, lower, alt, applied, a_lo, a_hi = step_setup(
         lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, lam_prev3, dt_n2, disp,
         cval, d_n, window,
         lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, 2.0, fp[10], fp[11])
@@ -422,7 +422,7 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     for i in range(n):
         lam[i] = out[i]
     if applied:  # which predictor was closer, for the next step (.predictor.choice)
-        res[7] = choice(guess, alt, lam, follow)
+        res[7] = choice(guess, alt, lam, follow, a_lo, a_hi)
     P = out[n] if disp else cval
     if disp:
         d = cval

@@ -95,7 +95,7 @@ def janssen_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: flo
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])
     # width 0: the pointwise predictor (with wall friction the front-following one measured
     # more Newton iterations, see :mod:`.predictor`)
-    lam_star, dt_eff, tol, guess, moved, lower, _, _ = step_setup(
+    lam_star, dt_eff, tol, guess, moved, lower, _, _, _, _ = step_setup(
         lam_n, lam_prev, has_prev, dt_n, dt, bdf2, lam_prev2, dt_n1, lam_prev3, dt_n2, disp,
         cval, d_n, window,
         lam_H, lam_L, h, kappa, eta, p_scale, ntol, lo, hi, L, fj[3], fp[10], 0.0)

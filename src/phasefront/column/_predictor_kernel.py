@@ -1,7 +1,8 @@
 """Compiled twin of :mod:`phasefront.column.predictor` (numba): the front-following predictor
 of a column step for :func:`._step_kernel.step_setup`, the same operations in the same order
-as the numpy reference (loops instead of array expressions), so both paths start Newton from
-the same bits. Imported only by the compiled column path.
+as the numpy reference (loops instead of array expressions; the Lagrange weights are the
+reference's own function, compiled), so both paths start Newton from the same bits. Imported
+only by the compiled column path.
 """
 
 from __future__ import annotations
@@ -11,84 +12,98 @@ from typing import Any
 
 import numba
 
+from . import predictor
 from .predictor import INNER, OUTER
 
-__all__ = ["crossing", "content", "sample_point", "comoving_into", "choice"]
+__all__ = ["crossing", "shifted_into", "comoving_into", "choice"]
 
 _NJ = dict(cache=True, nogil=True, error_model="numpy")
 
+weights6 = numba.njit(**_NJ, inline="always")(predictor.weights6)
+
 
 @numba.njit(**_NJ)
-def crossing(lam: Any, level: float) -> float:
-    """:func:`.predictor.crossing`."""
-    n = lam.shape[0]
+def crossing(lam: Any, level: float, lo: int, hi: int) -> float:
+    """:func:`.predictor.crossing` among the nodes ``lo … hi − 1``."""
     count = 0
     at = 0
-    for i in range(n - 1):
+    for i in range(lo, hi - 1):
         if (lam[i] < level) != (lam[i + 1] < level):
             count += 1
             at = i
-            if count > 1:
-                return math.nan
     if count != 1:
         return math.nan
     t = (level - lam[at]) / (lam[at + 1] - lam[at])
-    return at + t
-
-
-@numba.njit(**_NJ, inline="always")
-def sample_point(lam: Any, xi: float) -> float:
-    """One point of :func:`.predictor.sample`."""
-    n = lam.shape[0]
-    fi = min(max(math.floor(xi), 0.0), n - 2.0)
-    t = min(max(xi - fi, 0.0), 1.0)
-    i = int(fi)
-    top = n - 1
-    dm2, dm1, d0, d1, d2, d3 = t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0
-    out = (dm1 * d0 * d1 * d2 * d3 / -120.0) * lam[max(i - 2, 0)]
-    out = out + (dm2 * d0 * d1 * d2 * d3 / 24.0) * lam[max(i - 1, 0)]
-    out = out + (dm2 * dm1 * d1 * d2 * d3 / -12.0) * lam[i]
-    out = out + (dm2 * dm1 * d0 * d2 * d3 / 12.0) * lam[i + 1]
-    out = out + (dm2 * dm1 * d0 * d1 * d3 / -24.0) * lam[min(i + 2, top)]
-    return out + (dm2 * dm1 * d0 * d1 * d2 / 120.0) * lam[min(i + 3, top)]
+    return float(at) + t
 
 
 @numba.njit(**_NJ)
-def content(lam: Any, lo: int, hi: int, lam_H: float, lam_L: float) -> float:
-    """:func:`.predictor.content`."""
-    jump = lam_L - lam_H
+def shifted_into(out: Any, lam: Any, lo: int, hi: int, shift: float, g: float,
+                 first: bool) -> None:
+    """``out[i − lo] (+)= g λ(i + shift)`` for ``i = lo … hi − 1`` (:func:`.predictor.shifted`
+    times ``g``; ``first``: assign, else add)."""
+    m = math.floor(shift)
+    w0, w1, w2, w3, w4, w5 = weights6(shift - m)
+    top = lam.shape[0] - 1
+    base = int(m) - 2
+    a = min(max(lo, -base), hi)  # the interior: every read inside the column, no clamps
+    b = max(min(hi, top - 5 - base + 1), a)
+    for i in range(lo, hi):
+        j = i + base
+        if i >= a and i < b:
+            v = w0 * lam[j]
+            v = v + w1 * lam[j + 1]
+            v = v + w2 * lam[j + 2]
+            v = v + w3 * lam[j + 3]
+            v = v + w4 * lam[j + 4]
+            v = v + w5 * lam[j + 5]
+        else:
+            v = w0 * lam[min(max(j, 0), top)]
+            v = v + w1 * lam[min(max(j + 1, 0), top)]
+            v = v + w2 * lam[min(max(j + 2, 0), top)]
+            v = v + w3 * lam[min(max(j + 3, 0), top)]
+            v = v + w4 * lam[min(max(j + 4, 0), top)]
+            v = v + w5 * lam[min(max(j + 5, 0), top)]
+        if first:
+            out[i - lo] = g * v
+        else:
+            out[i - lo] = out[i - lo] + g * v
+
+
+@numba.njit(**_NJ)
+def _displacement(l0: Any, lk: Any, lo: int, hi: int) -> float:
     acc = 0.0
     for i in range(lo, hi):
-        acc = acc + (lam_L - lam[i]) / jump
+        acc = acc + (l0[i] - lk[i])
     return acc
 
 
 @numba.njit(**_NJ)
 def comoving_into(guess: Any, nlev: int, l0: Any, l1: Any, l2: Any, l3: Any, g0: float,
                   g1: float, g2: float, g3: float, level: float, width: float, lam_H: float,
-                  lam_L: float) -> bool:
+                  lam_L: float, work: Any) -> tuple[bool, int, int]:
     """:func:`.predictor.comoving_guess` in place on ``guess`` for the ``nlev`` (2–4) levels
-    ``l0 …`` with weights ``g0 …``; whether it applied."""
+    ``l0 …`` with weights ``g0 …`` (``work``: at least ``N`` long); returns ``(applied, lo,
+    hi)``, the nodes it may have changed."""
     if not width > 0.0:
-        return False
-    f0 = crossing(l0, level)
-    f1 = crossing(l1, level)
-    f2 = crossing(l2, level) if nlev >= 3 else f0
-    f3 = crossing(l3, level) if nlev >= 4 else f0
-    if not (math.isfinite(f0) and math.isfinite(f1) and math.isfinite(f2)
-            and math.isfinite(f3)):
-        return False
-    outer = OUTER * width
-    if abs(f1 - f0) > outer or abs(f2 - f0) > outer or abs(f3 - f0) > outer:
-        return False
+        return False, 0, 0
     n = guess.shape[0]
-    lo = max(int(math.floor(f0 - 2.0 * outer)), 0)
-    hi = min(int(math.ceil(f0 + 2.0 * outer)) + 1, n)
-    sign = 1.0 if l0[lo] < level else -1.0
-    c0 = content(l0, lo, hi, lam_H, lam_L)
-    p1 = f0 + sign * (content(l1, lo, hi, lam_H, lam_L) - c0)
-    p2 = f0 + sign * (content(l2, lo, hi, lam_H, lam_L) - c0) if nlev >= 3 else 0.0
-    p3 = f0 + sign * (content(l3, lo, hi, lam_H, lam_L) - c0) if nlev >= 4 else 0.0
+    f0 = crossing(l0, level, 0, n)
+    if not math.isfinite(f0):
+        return False, 0, 0
+    outer = OUTER * width
+    wlo = max(int(math.floor(f0 - 2.0 * outer)), 0)
+    whi = min(int(math.ceil(f0 + 2.0 * outer)) + 1, n)
+    for k in range(1, nlev):
+        lk = l1 if k == 1 else (l2 if k == 2 else l3)
+        f = crossing(lk, level, wlo, whi)
+        if not (math.isfinite(f) and abs(f - f0) <= outer):
+            return False, 0, 0
+    sign = 1.0 if l0[wlo] < level else -1.0
+    jump = lam_L - lam_H
+    p1 = f0 + sign * (_displacement(l0, l1, wlo, whi) / jump)
+    p2 = f0 + sign * (_displacement(l0, l2, wlo, whi) / jump) if nlev >= 3 else 0.0
+    p3 = f0 + sign * (_displacement(l0, l3, wlo, whi) / jump) if nlev >= 4 else 0.0
     star = 0.0
     star = star + g0 * f0
     star = star + g1 * p1
@@ -98,30 +113,30 @@ def comoving_into(guess: Any, nlev: int, l0: Any, l1: Any, l2: Any, l3: Any, g0:
         star = star + g3 * p3
     lo = max(int(math.floor(star - outer)), 0)
     hi = min(int(math.ceil(star + outer)) + 1, n)
-    span = (OUTER - INNER) * width
+    if lo >= hi:
+        return False, 0, 0
+    shifted_into(work, l0, lo, hi, f0 - star, g0, True)
+    shifted_into(work, l1, lo, hi, p1 - star, g1, False)
+    if nlev >= 3:
+        shifted_into(work, l2, lo, hi, p2 - star, g2, False)
+    if nlev >= 4:
+        shifted_into(work, l3, lo, hi, p3 - star, g3, False)
+    inv_span = 1.0 / ((OUTER - INNER) * width)
     for i in range(lo, hi):
-        rel = float(i) - star
-        b = min(max((outer - abs(rel)) / span, 0.0), 1.0)
+        b = min(max((outer - abs(i - star)) * inv_span, 0.0), 1.0)
         b = b * b * (3.0 - 2.0 * b)
-        if not b > 0.0:
-            continue
-        new = g0 * sample_point(l0, rel + f0)
-        new = new + g1 * sample_point(l1, rel + p1)
-        if nlev >= 3:
-            new = new + g2 * sample_point(l2, rel + p2)
-        if nlev >= 4:
-            new = new + g3 * sample_point(l3, rel + p3)
-        guess[i] = guess[i] + b * (new - guess[i])
-    return lo < hi
+        if b > 0.0:
+            guess[i] = guess[i] + b * (work[i - lo] - guess[i])
+    return True, lo, hi
 
 
 @numba.njit(**_NJ)
-def choice(pointwise: Any, comoving: Any, lam: Any, flag: float) -> float:
-    """:func:`.predictor.choice`."""
+def choice(pointwise: Any, comoving: Any, lam: Any, flag: float, lo: int, hi: int) -> float:
+    """:func:`.predictor.choice` (the two guesses differ only among the nodes ``lo … hi − 1``)."""
     e_c = 0.0
     e_p = 0.0
     differ = False
-    for i in range(lam.shape[0]):
+    for i in range(lo, hi):
         if comoving[i] != pointwise[i]:
             differ = True
             e_c = max(e_c, abs(comoving[i] - lam[i]))

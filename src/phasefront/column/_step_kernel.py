@@ -195,7 +195,8 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
                window: bool, lam_H: float, lam_L: float, h: float, kappa: float, eta: float,
                p_scale: float, ntol: float, lo: float, hi: float, L: float,
                two: float, level: float,
-               width: float) -> tuple[Any, float, float, Any, bool, Any, Any, bool]:
+               width: float) -> tuple[Any, float, float, Any, bool, Any, Any, bool, int,
+                                      int]:
     """What a compiled step needs before its Newton solve, as :meth:`.model.ColumnModel.step`
     computes it: the history point ``(λ*, Δt*)`` (BDF3 from ``λ_n, λ_{n−1}, λ_{n−2}`` when
     ``dt_n1 = t_{n−1} − t_{n−2} > 0`` (its predictor cubic with ``λ_{n−3}`` when
@@ -204,8 +205,9 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     round-off floor, the predictor (uniform
     compaction to the new ram position, then the linear, quadratic or cubic extrapolation;
     ``λ_n`` if it leaves the domain) and whether it moved, the resistance's lower bound
-    ``−χ(λ_n)``, and the front-following guess ``alt`` with whether it applies
-    (:mod:`._predictor_kernel`; ``level = λ_mid``, ``width = δ/h``, 0: off).
+    ``−χ(λ_n)``, and the front-following guess ``alt`` with whether it applies and the
+    nodes ``a_lo … a_hi − 1`` where it may differ (:mod:`._predictor_kernel`; ``level =
+    λ_mid``, ``width = δ/h``, 0: off).
     ``two`` is passed at run time (2.0) so ``x ** two`` calls libm's pow, as Python's
     ``x ** 2`` does; a literal 2 compiles to ``x * x``, which differs from it by an ulp now and
     then (and that ulp, in the history point, moves a step of a rejection-rich run by 1e-12)."""
@@ -260,10 +262,12 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         g0, g1 = 1.0 + w, -w
     alt = guess
     applied = False
+    a_lo = a_hi = 0
     if nlev > 0 and width > 0.0:  # near a moving front: the extrapolation in its frame
         alt = guess.copy()
-        applied = comoving_into(alt, nlev, lam_n, lam_prev, lam_prev2, lam_prev3, g0, g1, g2,
-                                g3, level, width, lam_H, lam_L)
+        applied, a_lo, a_hi = comoving_into(alt, nlev, lam_n, lam_prev, lam_prev2, lam_prev3,
+                                            g0, g1, g2, g3, level, width, lam_H, lam_L,
+                                            np.empty(n))
     if moved:
         for i in range(n):
             if not (guess[i] > lo and guess[i] < hi):
@@ -272,8 +276,8 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
                 for j in range(n):
                     guess[j] = lam_n[j]
                 break
-    if applied:
-        for i in range(n):
+    if applied:  # alt differs from guess only in a_lo … a_hi − 1
+        for i in range(a_lo, a_hi):
             if not (alt[i] > lo and alt[i] < hi):
                 applied = False
                 break
@@ -282,7 +286,7 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         wd = 0.1 * (lam_L - lam_H)
         for i in range(n):
             lower[i] = -(_ramp((lam_n[i] - lam_H) / wd) * _ramp((lam_L - lam_n[i]) / wd))
-    return lam_star, dt_eff, tol, guess, moved, lower, alt, applied
+    return lam_star, dt_eff, tol, guess, moved, lower, alt, applied, a_lo, a_hi
 
 
 @numba.njit(**_NJ)

@@ -13,7 +13,8 @@ of any shape: with ``ξ_k`` the front's position in level ``k`` (the one crossin
 
     λᵖ(i) = Σ_k g_k λ_k(i − ξ* + ξ_k),
 
-each level read between its nodes by 6-point Lagrange interpolation (clamped at the ends).
+each level read between its nodes by 6-point Lagrange interpolation (clamped at the ends;
+the same weights at every node, as the shift ``ξ_k − ξ*`` is).
 Within ``3δ`` of ``ξ*`` this replaces the pointwise extrapolation; between ``3δ`` and ``6δ``
 the two are blended by a smoothstep; beyond ``6δ`` (the phases, where the pointwise one is
 accurate and wall friction makes ``λ`` vary along the column) nothing changes. It is used
@@ -42,7 +43,7 @@ from numpy.typing import NDArray
 
 from .bdf import cubic_extrapolation, quadratic_extrapolation
 
-__all__ = ["INNER", "OUTER", "STATE_KEY", "pointwise_guess", "crossing", "content", "sample",
+__all__ = ["INNER", "OUTER", "STATE_KEY", "pointwise_guess", "crossing", "weights6", "shifted",
            "comoving_guess", "choice"]
 
 Array = NDArray[np.float64]
@@ -78,46 +79,42 @@ def pointwise_guess(state: Mapping[str, Any], dt: float, order: int,
     return base, [], ()
 
 
-def crossing(lam: Array, level: float) -> float:
-    """Position (node units, ``i + t``) of the one crossing of ``level`` by ``λ`` (linear
-    between the nodes); ``nan`` unless ``λ`` crosses it exactly once."""
-    below = lam < level
-    idx = np.flatnonzero(below[1:] != below[:-1])
+def crossing(lam: Array, level: float, lo: int = 0, hi: int | None = None) -> float:
+    """Position (node units, ``i + t``) of the one crossing of ``level`` by ``λ`` among the
+    nodes ``lo … hi − 1`` (linear between two nodes); ``nan`` unless it crosses there exactly
+    once."""
+    seg = lam[lo:hi] < level
+    idx = np.flatnonzero(seg[1:] != seg[:-1])
     if idx.size != 1:
         return math.nan
-    i = int(idx[0])
+    i = lo + int(idx[0])
     t = (level - lam[i]) / (lam[i + 1] - lam[i])
-    return float(i + t)
+    return float(i) + t
 
 
-def sample(lam: Array, xi: Array) -> Array:
-    """``λ`` at the node-unit positions ``xi``: 6-point Lagrange interpolation on the nodes
-    ``⌊ξ⌋ − 2 … ⌊ξ⌋ + 3`` (indices clamped to the column; ``ξ`` outside it reads the end
-    value). Sixth order: at ``δ = 4.5 h`` the 4-point rule's error made the front-following
-    guess worse than the pointwise one at rtol 1e-4 (489 against 401 Newton iterations)."""
-    n = lam.shape[0]
-    fi = np.minimum(np.maximum(np.floor(xi), 0.0), n - 2.0)
-    t = np.minimum(np.maximum(xi - fi, 0.0), 1.0)
-    i = fi.astype(np.intp)
-    top = n - 1
+def weights6(t: float) -> tuple[float, float, float, float, float, float]:
+    """The 6-point Lagrange weights on the nodes ``−2 … 3`` at ``t ∈ [0, 1)`` (sixth order:
+    at ``δ = 4.5 h`` the 4-point rule's error made the front-following guess worse than the
+    pointwise one at rtol 1e-4, 489 against 401 Newton iterations). Compiled as it is by
+    :mod:`._predictor_kernel`."""
     dm2, dm1, d0, d1, d2, d3 = t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0
-    out = (dm1 * d0 * d1 * d2 * d3 / -120.0) * lam[np.maximum(i - 2, 0)]
-    out = out + (dm2 * d0 * d1 * d2 * d3 / 24.0) * lam[np.maximum(i - 1, 0)]
-    out = out + (dm2 * dm1 * d1 * d2 * d3 / -12.0) * lam[i]
-    out = out + (dm2 * dm1 * d0 * d2 * d3 / 12.0) * lam[i + 1]
-    out = out + (dm2 * dm1 * d0 * d1 * d3 / -24.0) * lam[np.minimum(i + 2, top)]
-    return out + (dm2 * dm1 * d0 * d1 * d2 / 120.0) * lam[np.minimum(i + 3, top)]
+    return (dm1 * d0 * d1 * d2 * d3 / -120.0, dm2 * d0 * d1 * d2 * d3 / 24.0,
+            dm2 * dm1 * d1 * d2 * d3 / -12.0, dm2 * dm1 * d0 * d2 * d3 / 12.0,
+            dm2 * dm1 * d0 * d1 * d3 / -24.0, dm2 * dm1 * d0 * d1 * d2 / 120.0)
 
 
-def content(lam: Array, lo: int, hi: int, lam_H: float, lam_L: float) -> float:
-    """The H content ``Σ_{lo ≤ i < hi} (λ_L − λ_i)/(λ_L − λ_H)`` of the nodes ``lo … hi − 1``
-    (node units; summed in node order). A profile translating by ``Δ`` nodes with its tails
-    inside the window changes it by ``Δ`` to within the aliasing of the sampled profile
-    (``~e^{−π² w}`` for a tanh of ``w`` nodes): the front's displacement between levels,
-    where the crossing of ``λ_mid`` interpolated linearly between two nodes is off by up to
-    ~1e-2 nodes (more than the whole guess error it would cause, amplified by ``Σ|g_k|``)."""
-    terms = (lam_L - lam[lo:hi]) / (lam_L - lam_H)
-    return float(np.add.accumulate(terms)[-1]) if terms.size else 0.0  # sequential
+def shifted(lam: Array, lo: int, hi: int, shift: float) -> Array:
+    """``λ(i + shift)`` for the nodes ``i = lo … hi − 1`` by :func:`weights6` (the same
+    weights at every node: ``shift = m + t``; indices clamped to the column, so the reads
+    beyond an end are its value)."""
+    m = math.floor(shift)
+    w = weights6(shift - m)
+    idx = np.arange(lo, hi) + (int(m) - 2)
+    top = lam.shape[0] - 1
+    out = w[0] * lam[np.clip(idx, 0, top)]
+    for j in range(1, 6):
+        out = out + w[j] * lam[np.clip(idx + j, 0, top)]
+    return out
 
 
 def comoving_guess(guess: Array, levels: Sequence[Array], weights: Sequence[float],
@@ -125,24 +122,34 @@ def comoving_guess(guess: Array, levels: Sequence[Array], weights: Sequence[floa
     """The front-following predictor (module docstring): ``guess`` (the pointwise
     extrapolation ``Σ_k g_k λ_k``) with the co-moving extrapolation blended in around the
     front; ``guess`` itself when it does not apply. ``levels``/``weights``: ``λ_0, λ_1, …``
-    and ``g_k``; ``width``: the interface width δ in node units (``δ/h``; ≤ 0: off). The
-    front's positions: the crossing of ``level`` in ``λ_0``, displaced by the change of
-    :func:`content` over ``12δ`` around it for the older levels."""
+    and ``g_k``; ``width``: the interface width δ in node units (``δ/h``; ≤ 0: off).
+
+    The front's position in ``λ_0`` is its crossing of ``level`` (one in the whole column);
+    in the older levels (one crossing within ``12δ`` of it, moved less than ``6δ``) it is
+    displaced by the change of the H content ``Σ (λ_L − λ_i)/(λ_L − λ_H)`` over those ``24δ``
+    of nodes (summed in node order): a profile translating by ``Δ`` nodes with its tails
+    inside them changes it by ``Δ`` to within the aliasing of the sampled profile (``~e^{−π²
+    w}`` for a tanh of ``w`` nodes), where the crossing interpolated linearly between two
+    nodes is off by up to 1e-2 node, more than the whole guess error it would cause."""
     if not width > 0.0:
         return guess
-    fronts = [crossing(lam, level) for lam in levels]
-    if not all(math.isfinite(f) for f in fronts):
-        return guess
-    outer = OUTER * width
-    if any(abs(f - fronts[0]) > outer for f in fronts):
+    f0 = crossing(levels[0], level)
+    if not math.isfinite(f0):
         return guess
     n = guess.shape[0]
-    lo = max(int(math.floor(fronts[0] - 2.0 * outer)), 0)
-    hi = min(int(math.ceil(fronts[0] + 2.0 * outer)) + 1, n)
-    sign = 1.0 if levels[0][lo] < level else -1.0  # H at the low end: H content grows ahead
-    c0 = content(levels[0], lo, hi, lam_H, lam_L)
-    pos = [fronts[0]] + [fronts[0] + sign * (content(lam, lo, hi, lam_H, lam_L) - c0)
-                         for lam in levels[1:]]
+    outer = OUTER * width
+    wlo = max(int(math.floor(f0 - 2.0 * outer)), 0)
+    whi = min(int(math.ceil(f0 + 2.0 * outer)) + 1, n)
+    for lam in levels[1:]:
+        f = crossing(lam, level, wlo, whi)
+        if not (math.isfinite(f) and abs(f - f0) <= outer):
+            return guess
+    sign = 1.0 if levels[0][wlo] < level else -1.0  # H at the low end: H content grows ahead
+    jump = lam_L - lam_H
+    pos = [f0]
+    for lam in levels[1:]:
+        diff = np.add.accumulate(levels[0][wlo:whi] - lam[wlo:whi])[-1]  # sequential
+        pos.append(f0 + sign * (float(diff) / jump))
     star = 0.0
     for g, f in zip(weights, pos):
         star = star + g * f
@@ -150,12 +157,12 @@ def comoving_guess(guess: Array, levels: Sequence[Array], weights: Sequence[floa
     hi = min(int(math.ceil(star + outer)) + 1, n)
     if lo >= hi:
         return guess
-    rel = np.arange(lo, hi, dtype=np.float64) - star
-    b = np.minimum(np.maximum((outer - np.abs(rel)) / ((OUTER - INNER) * width), 0.0), 1.0)
+    inv_span = 1.0 / ((OUTER - INNER) * width)
+    b = np.minimum(np.maximum((outer - np.abs(np.arange(lo, hi) - star)) * inv_span, 0.0), 1.0)
     b = b * b * (3.0 - 2.0 * b)
-    new = weights[0] * sample(levels[0], rel + pos[0])
+    new = weights[0] * shifted(levels[0], lo, hi, pos[0] - star)
     for g, lam, f in zip(weights[1:], levels[1:], pos[1:]):
-        new = new + g * sample(lam, rel + f)
+        new = new + g * shifted(lam, lo, hi, f - star)
     out = guess.copy()
     seg = out[lo:hi]
     on = b > 0.0
