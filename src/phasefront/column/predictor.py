@@ -8,8 +8,9 @@ crossing node ``i`` is a travelling wave there, ``λ(X, t) = Λ(X − s(t))``, w
 a first residual of 0.7 of the pressure scale, and Newton needs three iterations a step.
 
 The same extrapolation in the frame that moves with the front is exact for a travelling wave
-of any shape: with ``ξ_k`` the front's position in level ``k`` (the one crossing of the level
-``λ_mid``, in node units), ``ξ* = Σ_k g_k ξ_k`` the extrapolated position,
+of any shape: with ``ξ_k`` the front's position in level ``k`` (node units; from the crossing
+of ``λ_mid`` and the H content, :func:`comoving_guess`), ``ξ* = Σ_k g_k ξ_k`` the
+extrapolated position,
 
     λᵖ(i) = Σ_k g_k λ_k(i − ξ* + ξ_k),
 
@@ -18,15 +19,16 @@ the same weights at every node, as the shift ``ξ_k − ξ*`` is).
 Within ``3δ`` of ``ξ*`` this replaces the pointwise extrapolation; between ``3δ`` and ``6δ``
 the two are blended by a smoothstep; beyond ``6δ`` (the phases, where the pointwise one is
 accurate and wall friction makes ``λ`` vary along the column) nothing changes. It is used
-only when every level has exactly one crossing and the front moved less than ``6δ`` across
-them; otherwise the pointwise extrapolation is the guess. Frictionless columns only: with
+only when ``λ_n`` crosses ``λ_mid`` once, each older level once within ``12δ`` of it, and the
+front moved less than ``6δ`` across them; otherwise the pointwise extrapolation is the guess.
+Which of the two guesses a step starts from is chosen on the step before (:func:`choice`). Frictionless columns only: with
 wall friction the pressure field's first iterate stays ``p_n`` and the front-following ``λ``
 measured more iterations (the paper column with wall friction, 100 elements: 1379 → 1589).
 
 Only Newton's starting point moves: the step's equations, its convergence test and the time
 error estimate (Milne's device, on the pointwise extrapolation; :mod:`phasefront.stepping.
 time_error`) are untouched. Measured (column, ``δ = L/200``, 1000 elements, BDF3, rtol 1e-3):
-1296 → 783 Newton iterations at the same 421 steps and the same plateau to 1e-8.
+1296 → 599 Newton iterations at the same 421 steps and the same plateau to 1e-8.
 
 :mod:`._predictor_kernel` is the compiled twin (loops, the same operations in the same order:
 ``tests/unit/test_column_predictor.py`` checks the two agree to the last bit).
