@@ -376,8 +376,9 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     w, p_scale, newton_tol, λ_lo, λ_hi, L, λ_mid, δ/h]`` (the last two: the front-following
     predictor's, :mod:`.predictor`). Writes ``λ``, ``u``, ``λ_s`` and ``res = [P, d,
     viscous, resistance, iterations, max|r|, Δt*, follow for the next step]``; returns the
-    reason code (0 converged, 6: a non-finite new state). ``W``: :func:`frictionless_newton`'s work array
-    (``(NWORK, N + 1)``; its energy rows then hold ``φ, φ', φ''`` of ``λ`` when converged)."""
+    reason code (0 converged, 6: a non-finite new state). ``W``: :func:`frictionless_newton`'s
+    work array (``(NWORK, N + 1)``; its energy rows then hold ``φ, φ', φ''`` of ``λ`` when
+    converged)."""
     n = lam_n.shape[0]
     h, kappa, eta, p_f, w, p_scale, ntol, lo, hi, L = (fp[0], fp[1], fp[2], fp[3], fp[4],
                                                         fp[5], fp[6], fp[7], fp[8], fp[9])

@@ -40,8 +40,8 @@ def crossing(lam: Any, level: float, lo: int, hi: int) -> float:
 @numba.njit(**_NJ)
 def shifted_into(out: Any, lam: Any, lo: int, hi: int, shift: float, g: float,
                  first: bool) -> None:
-    """``out[i − lo] (+)= g λ(i + shift)`` for ``i = lo … hi − 1`` (:func:`.predictor.shifted`
-    times ``g``; ``first``: assign, else add)."""
+    """``out[i − lo] (+)= g λ(i + shift)`` for ``i = lo … hi − 1``
+    (:func:`.predictor.shifted` times ``g``; ``first``: assign, else add)."""
     m = math.floor(shift)
     w0, w1, w2, w3, w4, w5 = weights6(shift - m)
     top = lam.shape[0] - 1
@@ -132,7 +132,8 @@ def comoving_into(guess: Any, nlev: int, l0: Any, l1: Any, l2: Any, l3: Any, g0:
 
 @numba.njit(**_NJ)
 def choice(pointwise: Any, comoving: Any, lam: Any, flag: float, lo: int, hi: int) -> float:
-    """:func:`.predictor.choice` (the two guesses differ only among the nodes ``lo … hi − 1``)."""
+    """:func:`.predictor.choice` (the two guesses differ only among the nodes
+    ``lo … hi − 1``)."""
     e_c = 0.0
     e_p = 0.0
     differ = False

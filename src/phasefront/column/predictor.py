@@ -21,9 +21,10 @@ the two are blended by a smoothstep; beyond ``6δ`` (the phases, where the point
 accurate and wall friction makes ``λ`` vary along the column) nothing changes. It is used
 only when ``λ_n`` crosses ``λ_mid`` once, each older level once within ``12δ`` of it, and the
 front moved less than ``6δ`` across them; otherwise the pointwise extrapolation is the guess.
-Which of the two guesses a step starts from is chosen on the step before (:func:`choice`). Frictionless columns only: with
-wall friction the pressure field's first iterate stays ``p_n`` and the front-following ``λ``
-measured more iterations (the paper column with wall friction, 100 elements: 1379 → 1589).
+Which of the two guesses a step starts from is chosen on the step before (:func:`choice`).
+Frictionless columns only: with wall friction the pressure field's first iterate stays
+``p_n`` and the front-following ``λ`` measured more iterations (the paper column with wall
+friction, 100 elements: 1379 → 1589).
 
 Only Newton's starting point moves: the step's equations, its convergence test and the time
 error estimate (Milne's device, on the pointwise extrapolation; :mod:`phasefront.stepping.
@@ -128,8 +129,8 @@ def comoving_guess(guess: Array, levels: Sequence[Array], weights: Sequence[floa
 
     The front's position in ``λ_0`` is its crossing of ``level`` (one in the whole column);
     in the older levels (one crossing within ``12δ`` of it, moved less than ``6δ``) it is
-    displaced by the change of the H content ``Σ (λ_L − λ_i)/(λ_L − λ_H)`` over those ``24δ``
-    of nodes (summed in node order): a profile translating by ``Δ`` nodes with its tails
+    displaced by the change of the H content ``Σ (λ_L − λ_i)/(λ_L − λ_H)`` over those
+    ``24δ`` of nodes (summed in node order): a profile translating by ``Δ`` nodes with its tails
     inside them changes it by ``Δ`` to within the aliasing of the sampled profile (``~e^{−π²
     w}`` for a tanh of ``w`` nodes), where the crossing interpolated linearly between two
     nodes is off by up to 1e-2 node, more than the whole guess error it would cause."""
