@@ -13,7 +13,8 @@ import phasefront as pf
 import phasefront.column.model as column_model
 from phasefront.column.bdf import cubic_extrapolation
 from phasefront.column.compiled import available
-from phasefront.column.predictor import OUTER, choice, comoving_guess, crossing, shifted
+from phasefront.column.predictor import (OUTER, STATE_KEY, choice, comoving_guess, crossing,
+                                         shifted)
 
 LEVEL, WIDTH, JUMP = 0.9, 5.0, 0.1  # λ_mid, δ/h, [λ]/2 of the test profiles
 PHASES = (LEVEL - JUMP, LEVEL + JUMP)  # λ_H, λ_L
@@ -152,3 +153,28 @@ def test_choice_picks_the_closer_guess() -> None:
     c[4:7] += 0.02
     assert choice(p, c, lam, 1.0) == 0.0
     assert choice(p, p.copy(), lam, 0.5) == 0.5  # they do not differ: unchanged
+
+
+@pytest.mark.skipif(not available(), reason="numba is not installed")
+@pytest.mark.parametrize("friction", [0.0, 0.3])
+def test_the_choice_is_state_of_frictionless_columns_only(friction: float) -> None:
+    """After a step the numpy and compiled per-step paths give states with the same keys; the
+    predictor's choice (:data:`STATE_KEY`) is among them exactly without wall friction."""
+    from phasefront.column import ColumnModel
+    from phasefront.stepping.model import Control
+
+    scene = _seeded(160, 1e-3)
+    scene["geometry"] = {**scene["geometry"], "diameter": 0.1}
+    scene["walls"] = {"friction": friction}
+    keys = []
+    for kernel in ("numpy", "compiled"):
+        scene["numerics"] = {**scene["numerics"], "kernel": kernel}
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            model = ColumnModel(pf.Scene.from_dict(scene))
+        st = model.initial_state()
+        out = model.step(st, 0.01, 0.01, Control("displacement", st["d"] + 1e-5, 1e-3))
+        assert out.converged
+        keys.append(set(out.state))
+    assert keys[0] == keys[1]
+    assert (STATE_KEY in keys[0]) == (friction == 0.0)

@@ -348,7 +348,7 @@ def janssen_step(model: Any, state: dict, t: float, dt: float, control: Any) -> 
         "viscous_dissipation": state["viscous_dissipation"] + float(res[2]),
         "wall_dissipation": state["wall_dissipation"] + float(res[7]),
         "resistance_dissipation": state["resistance_dissipation"] + float(res[3]),
-        "stored_energy0": state["stored_energy0"], STATE_KEY: float(res[7]),
+        "stored_energy0": state["stored_energy0"],
     }
     if lam_s is not None:
         new["lam_s"] = lam_s_new if has_res else lam_s
