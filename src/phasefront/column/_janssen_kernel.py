@@ -90,6 +90,8 @@ def band_lu_solve(A: Any, b: Any, cols: Any) -> bool:
         if k + KL < n:
             v0, v1, v2, v3 = a[kb], a[kb + s], a[kb + 2 * s], a[kb + 3 * s]
             v4 = a[kb + 4 * s]
+            # unrolled on purpose: the same steps through inlined helpers returning tuples ran
+            # the wall-friction column scene 2x slower (bit-identical results)
             best = abs(v0)
             q = 0
             pv = v0
