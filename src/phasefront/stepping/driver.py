@@ -146,9 +146,8 @@ def _cut(ds: DriverState, outcome: StepOutcome, t: float, dt: float,
     """Record a failed attempt and cut Δt by 4; the stop reason once Δt falls below dt_min."""
     ds.failures += 1
     why = outcome.reason or "newton"
-    if ds.failures <= 200:  # keep the record bounded
-        ds.events.append({"kind": "step_cut", "time": t, "dt": dt, "reason": why,
-                          "iterations": outcome.iterations, "residual": float(outcome.residual)})
+    _cut_event(ds, {"time": t, "dt": dt, "reason": why, "iterations": outcome.iterations,
+                    "residual": float(outcome.residual)}, ds.failures)
     ds.dt_next = 0.25 * dt
     ds.just_rejected = True
     if ds.dt_next < controls.dt_min:
@@ -382,8 +381,9 @@ def _march_loop(marcher: Any, end_time: float, controls: StepControls,
 
 
 def _cut_event(ds: DriverState, cut: dict[str, Any], k: int) -> None:
-    """The event of the ``k``-th cut of a run (a marched cut record; bounded as :func:`_cut`)."""
-    if k <= 200:  # keep the record bounded, as _cut
+    """The event of the ``k``-th cut of a run (a cut record: ``time, dt, reason, iterations,
+    residual``); only the first 200 are kept."""
+    if k <= 200:  # keep the record bounded
         ds.events.append({"kind": "step_cut", "time": cut["time"], "dt": cut["dt"],
                           "reason": cut["reason"], "iterations": cut["iterations"],
                           "residual": cut["residual"]})
