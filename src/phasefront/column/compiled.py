@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..common_tangent.cache import Recent, fingerprint
 from ..energy import Energy
 from ..energy.base import Scaled, Sum
 from ..errors import SceneError
@@ -87,24 +88,22 @@ def _terms(energy: Energy, factor: float, out: list, splines: list) -> bool:
     return True
 
 
-_TABLES: dict[Any, EnergyTable | None] = {}
+_MISSING = object()
+_TABLES = Recent()
 
 
 def energy_table(energy: Energy) -> EnergyTable | None:
     """The term table of a built-in energy for the compiled kernels; ``None`` if some term is
     not built in (e.g. :class:`~phasefront.energy.Custom`) or the energy is a batch. Tables
     are kept by the energy's parameter bits (:func:`phasefront.common_tangent.cache.
-    fingerprint`; the last 32), the kernels only read them."""
-    from ..common_tangent.cache import fingerprint
-
+    fingerprint`; the last 32, as the Maxwell constructions), the kernels only read them."""
     key = fingerprint(energy)
-    if key is not None and key in _TABLES:
-        return _TABLES[key]
-    table = _energy_table(energy)
-    if key is not None:
-        if len(_TABLES) >= 32:
-            _TABLES.pop(next(iter(_TABLES)), None)
-        _TABLES[key] = table
+    if key is None:
+        return _energy_table(energy)
+    table = _TABLES.get(key, _MISSING)
+    if table is _MISSING:
+        table = _energy_table(energy)
+        _TABLES.put(key, table)
     return table
 
 

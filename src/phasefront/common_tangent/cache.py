@@ -31,15 +31,42 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["memo", "active", "fingerprint", "recall", "keep", "RECENT"]
+__all__ = ["memo", "active", "fingerprint", "recall", "keep", "Recent", "RECENT"]
 
 _MEMO: ContextVar[dict[Any, tuple[Any, Any, bool]] | None] = ContextVar("maxwell_memo",
                                                                         default=None)
 
 #: number of constructions kept across runs
 RECENT = 32
-_KEPT: OrderedDict[Any, tuple[Any, bool]] = OrderedDict()
-_LOCK = threading.Lock()
+
+
+class Recent:
+    """The last ``size`` values stored by key (the least recently used dropped first);
+    thread-safe. Used for the Maxwell constructions here and the compiled kernels' energy
+    tables (:func:`phasefront.column.compiled.energy_table`), both keyed by
+    :func:`fingerprint`."""
+
+    def __init__(self, size: int = RECENT) -> None:
+        self._values: OrderedDict[Any, Any] = OrderedDict()
+        self._size = size
+        self._lock = threading.Lock()
+
+    def get(self, key: Any, default: Any = None) -> Any:
+        with self._lock:
+            if key not in self._values:
+                return default
+            self._values.move_to_end(key)
+            return self._values[key]
+
+    def put(self, key: Any, value: Any) -> None:
+        with self._lock:
+            self._values[key] = value
+            self._values.move_to_end(key)
+            while len(self._values) > self._size:
+                self._values.popitem(last=False)
+
+
+_KEPT = Recent()
 
 
 @contextlib.contextmanager
@@ -123,19 +150,11 @@ def fingerprint(energy: Any) -> Any:
 def recall(key: Any) -> tuple[Any, bool] | None:
     """The kept ``(value or error, is_error)`` of ``key`` (a fingerprint with the
     construction's arguments), or ``None``."""
-    with _LOCK:
-        hit = _KEPT.get(key)
-        if hit is not None:
-            _KEPT.move_to_end(key)
-        return hit
+    return _KEPT.get(key)
 
 
 def keep(key: Any, value: Any, is_error: bool) -> None:
     """Keep a construction (an error as its type and arguments) for later runs."""
     if is_error:
         value = (type(value), value.args)
-    with _LOCK:
-        _KEPT[key] = (value, is_error)
-        _KEPT.move_to_end(key)
-        while len(_KEPT) > RECENT:
-            _KEPT.popitem(last=False)
+    _KEPT.put(key, (value, is_error))
