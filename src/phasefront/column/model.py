@@ -298,15 +298,14 @@ class ColumnModel:
         if control.kind == "displacement":  # uniform compaction meeting the new ram position
             guess_lam = lam_n - (control.value - state["d"]) / g.length
         guess_lam, levels, weights = pointwise_guess(state, dt, self.order, guess_lam)
-        inside = self._inside
         alt = guess_lam
         if levels and self.c == 0.0 and self.predictor_width > 0.0:  # the extrapolation in
             # the front's frame near a moving front (.predictor)
             alt = comoving_guess(guess_lam, levels, weights, self.lam_mid, self.predictor_width,
                                  self.mx.lam_H, self.mx.lam_L)
-        if not inside(guess_lam):
+        if not self._inside(guess_lam):
             guess_lam = alt = lam_n
-        applied = alt is not guess_lam and inside(alt)
+        applied = alt is not guess_lam and self._inside(alt)
         follow = float(state.get(STATE_KEY, 1.0))
         lower = self.resistance_lower(lam_n)
         if self.c == 0.0:
