@@ -100,7 +100,7 @@ def test_compiled_twin_is_bit_identical(nlev: int) -> None:
         b = pointwise.copy()
         pad = levels + [levels[0]] * (4 - nlev)
         ws = list(w) + [0.0] * (4 - nlev)
-        comoving_into(b, nlev, *pad, *ws, LEVEL, WIDTH, *PHASES, np.empty(n))
+        comoving_into(b, nlev, *pad, *ws, LEVEL, WIDTH, *PHASES)
         assert np.array_equal(a, b)
 
 

@@ -266,8 +266,7 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     if nlev > 0 and width > 0.0:  # near a moving front: the extrapolation in its frame
         alt = guess.copy()
         applied, a_lo, a_hi = comoving_into(alt, nlev, lam_n, lam_prev, lam_prev2, lam_prev3,
-                                            g0, g1, g2, g3, level, width, lam_H, lam_L,
-                                            np.empty(n))
+                                            g0, g1, g2, g3, level, width, lam_H, lam_L)
     if moved:
         for i in range(n):
             if not (guess[i] > lo and guess[i] < hi):
