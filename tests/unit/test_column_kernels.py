@@ -418,3 +418,42 @@ def test_frictionless_tridiagonal_solve_is_dgtsv(n: int) -> None:
             assert kappa == 0.0 and not ok
             continue
         assert np.array_equal(W[fk.ROW_X1, :n], x1) and np.array_equal(W[fk.ROW_X2, :n], x2)
+
+
+@needs_numba
+def test_spinodal_shortcut_never_claims_a_binding_limit_unbound() -> None:
+    """The step limit's block test (``_unbound_near_spinodal``: a Sturm count on the nodes
+    near the spinodal part of a front, the capillary coupling cut at two edges, which lowers
+    the Hessian) says "no eigenvalue below σ" only when the whole column's Sturm count is 0,
+    on random fronts (position, width, depth, noise, κ, Δt); and it decides most unbound
+    cases (measured: all 528 of 528)."""
+    from phasefront.column import _step_kernel as sk
+
+    rng = np.random.default_rng(11)
+    taken = unbound = 0
+    for _ in range(600):
+        n = int(rng.integers(20, 800))
+        h = 1.0 / n
+        m = np.full(n, h)
+        m[0] = m[-1] = h / 2
+        kappa = 10 ** rng.uniform(-7, -3)
+        kd = np.full(n, 2 * kappa / h)
+        kd[0] = kd[-1] = kappa / h
+        x = np.arange(n) * h
+        width = 10 ** rng.uniform(-2.5, -0.5)
+        d2 = 5.0 - 9.0 * rng.uniform(0.5, 1.5) * np.exp(-((x - rng.uniform(0.2, 0.8)) / width) ** 2)
+        if rng.random() < 0.3:
+            d2 += 0.1 * rng.standard_normal(n)
+        off = sk.spinodal_offdiagonal(m, kappa, h)
+        for dt in 10 ** rng.uniform(-3, 1, size=4):
+            sigma = -0.8 * 1.5 / dt
+            if not d2.min() <= sigma:
+                continue
+            full = sk._count_below((m * d2 + kd) / m, off, sigma)
+            unbound += full == 0
+            if sk._unbound_near_spinodal(d2, m, kd, sigma, off):
+                taken += 1
+                assert full == 0
+                assert sk.spinodal_from(d2, m, kd, 1.0, dt, 1.5, off) == np.inf
+    assert unbound > 50
+    assert taken >= 0.9 * unbound

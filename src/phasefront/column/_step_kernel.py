@@ -149,6 +149,52 @@ def spinodal_limit(lam: Any, m: Any, kd: Any, kappa: float, h: float, eta: float
 
 
 @numba.njit(**_NJ)
+def _unbound_near_spinodal(d2: Any, m: Any, kd: Any, sigma: float, off: Any) -> bool:
+    """True when the scaled Hessian ``T = diag(φ'') + S`` of :func:`spinodal_from` (``S =
+    M^{-1/2} κK M^{-1/2}``, positive semi-definite) has no eigenvalue below ``σ``, decided on
+    the few nodes where ``φ'' < σ`` (the spinodal part of a front) instead of the whole column:
+    dropping the capillary coupling of an edge (its rank-one term of ``S``, ``κ/h (e_i/√m_i −
+    e_{i+1}/√m_{i+1})²``) lowers ``T``, and cut at two edges ``T`` falls into blocks; a block
+    whose nodes all have ``φ'' ≥ σ`` has no eigenvalue below ``σ``, so neither has ``T`` if the
+    block holding the nodes with ``φ'' < σ`` (padded by twice its length and 8 nodes, where
+    the eigenvector has decayed) has none below ``σ`` plus a margin of 10⁻⁹ of its largest
+    diagonal entry (far above the Sturm count's rounding, so :func:`spinodal_from`'s count on
+    the whole ``T`` would give 0 as well). False: undecided (the whole-column test follows).
+    O(block) instead of O(N), and no allocation."""
+    n = m.shape[0]
+    a = -1
+    b = -1
+    for i in range(n):
+        if d2[i] < sigma:
+            if a < 0:
+                a = i
+            b = i
+    if a < 0:
+        return False  # (spinodal_from has returned before: some φ'' is at most σ)
+    pad = 2 * (b - a + 1) + 8
+    lo = max(a - pad, 0)
+    hi = min(b + pad + 1, n)
+    if hi - lo >= n:
+        return False
+    big = 0.0
+    for i in range(lo, hi):
+        big = max(big, abs((m[i] * d2[i] + kd[i]) / m[i]))
+    level = sigma + 1e-9 * (abs(sigma) + big)
+    # the cut edges' diagonal terms κ/(h m_i) = −off_e √(m_j/m_i), j the edge's other node
+    cut_lo = -off[lo - 1] * math.sqrt(m[lo - 1] / m[lo]) if lo > 0 else 0.0
+    cut_hi = -off[hi - 1] * math.sqrt(m[hi] / m[hi - 1]) if hi < n else 0.0
+    q = 1.0
+    for i in range(lo, hi):  # LDLᵀ of the block minus the level: all pivots positive?
+        q = (m[i] * d2[i] + kd[i]) / m[i] - level - (off[i - 1] * off[i - 1] / q if i > lo
+                                                     else cut_lo)
+        if i == hi - 1:
+            q -= cut_hi
+        if not q > 0.0:  # an eigenvalue of the block at or below the level: undecided
+            return False
+    return True
+
+
+@numba.njit(**_NJ)
 def spinodal_from(d2: Any, m: Any, kd: Any, eta: float, dt: float, f: float,
                   off: Any) -> float:
     """:func:`spinodal_limit` from ``φ''`` at the nodes (``d2``, at least ``N`` long) and the
@@ -161,6 +207,8 @@ def spinodal_from(d2: Any, m: Any, kd: Any, eta: float, dt: float, f: float,
     if not d2_min < 0.0:
         return np.inf
     if eta / (dt / f) > -d2_min / 0.8:
+        return np.inf
+    if _unbound_near_spinodal(d2, m, kd, -0.8 * eta * f / dt, off):
         return np.inf
     diag = np.empty(n)
     for i in range(n):
