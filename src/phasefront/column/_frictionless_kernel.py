@@ -53,50 +53,19 @@ def _add(s: float, c: float, x: float) -> tuple[float, float]:
     return t, c
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any, lower: Any,
-              fp: Any, disp: bool, has_shift: bool, has_res: bool, kinds: Any, params: Any,
-              factors: Any, knots: Any, coefs: Any, W: Any, s: int) -> tuple:
-    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal into slot ``s`` of the work array
-    ``W`` (and ``φ, φ', φ''`` into its energy rows); returns ``(merit, G, |r|², max|r|, finite,
-    merit scale, regular)``. The sums that cancel (Π, ``G``) are compensated (Neumaier).
-
-    Two passes: the pointwise terms (no loop-carried dependency, so the divisions pipeline),
-    then, in node order, the sums and the forward elimination of the Newton system
-    ``A x₁ = −R``, ``A x₂ = m`` (``A`` = ``diag`` with off-diagonals ``−κ/h``; LAPACK dgtsv's
-    Gaussian elimination with partial pivoting, operation for operation, the running row held
-    in registers) into the slot's ``dl, dd, du, x1, x2`` rows, for :func:`_direction` to
-    finish: the elimination's dependency chain runs beside the sums instead of after them.
-    ``regular`` is False when elimination met a zero pivot (dgtsv's singular exit)."""
-    h, kappa, eta, dt, p_f, w, p_scale = fp[0], fp[1], fp[2], fp[3], fp[4], fp[5], fp[6]
-    cval = fp[10]
-    off = -kappa / h
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _sequential(z: Any, n: int, m: Any, off: float, W: Any, s: int, sums: bool,
+                elim: bool) -> tuple:
+    """The node-order pass of :func:`_evaluate` over slot ``s``: the sums (``sums``; Π, ``Σ|π|``
+    and ``G`` compensated, ``Σ mλ``, the gradient, ``|r|²``, ``max|r|`` over the nodes) and
+    the forward elimination of the Newton system (``elim``) into the slot's ``dl, dd, du, x1,
+    x2`` rows. Returns ``(Π, Σ|π|, G, its compensation, Σ(Δλ)², Σ mλ, |r|², max|r|,
+    regular)``. One body for the three uses (inlined with constant flags), so the
+    elimination is the same operations whichever loop runs it."""
     o = NROWS * s
     r, R, diag = W[o + ROW_R], W[o + ROW_RR], W[o + ROW_DIAG]
     dl, dd, du, x1, x2 = W[o + ROW_DL], W[o + ROW_DD], W[o + ROW_DU], W[o + ROW_X1], W[o + ROW_X2]
-    e0, e1, e2 = W[ROW_E0], W[ROW_E1], W[ROW_E2]
-    dfr, mpi = W[ROW_T1], W[ROW_T2]
-    P = z[n] if disp else cval
-    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
-    # pointwise (no loop-carried dependency): differences, then residual and Jacobian diagonal
-    for i in range(n - 1):
-        dfr[i] = (z[i + 1] - z[i]) / h
-    for i in range(n):
-        x = z[i]
-        pi, sg, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
-                                  lower[i], eta, dt, p_f, w, has_shift, has_res)
-        if i == 0:
-            lap = -dfr[0] if n > 1 else 0.0
-        elif i == n - 1:
-            lap = 0.0 + dfr[i - 1]
-        else:
-            lap = -dfr[i] + dfr[i - 1]
-        Ri = m[i] * (sg + P) + kappa * lap
-        R[i] = Ri
-        r[i] = Ri / (m[i] * p_scale)
-        diag[i] = m[i] * ds + kd[i]
-        mpi[i] = m[i] * pi
-    # sequential: the sums in node order and the forward elimination
+    mpi = W[ROW_T2]
     pi_sum = 0.0
     pi_c = 0.0
     pi_abs = 0.0
@@ -112,19 +81,22 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     b1_i = 0.0
     b2_i = 0.0
     for i in range(n):
-        x = z[i]
-        if i < n - 1:
-            grad += (z[i + 1] - x) ** 2
-        mp = mpi[i]
-        pi_sum, pi_c = _add(pi_sum, pi_c, mp)
-        pi_abs += abs(mp)  # = m |π| (m > 0)
-        G, G_c = _add(G, G_c, m[i] * (1.0 - x))
-        mlam += m[i] * x
-        ri = r[i]
-        ff += ri * ri
-        a = abs(ri)
-        if not a <= rmax:  # also catches NaN
-            rmax = a
+        if sums:
+            x = z[i]
+            if i < n - 1:
+                grad += (z[i + 1] - x) ** 2
+            mp = mpi[i]
+            pi_sum, pi_c = _add(pi_sum, pi_c, mp)
+            pi_abs += abs(mp)  # = m |π| (m > 0)
+            G, G_c = _add(G, G_c, m[i] * (1.0 - x))
+            mlam += m[i] * x
+            ri = r[i]
+            ff += ri * ri
+            a = abs(ri)
+            if not a <= rmax:  # also catches NaN
+                rmax = a
+        if not elim:
+            continue
         # elimination step j = i − 1 (rows j and i)
         dg = diag[i]
         Ri = R[i]
@@ -165,13 +137,83 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
         x1[j] = b1_i
         x2[j] = b2_i
         d_i, du_i, b1_i, b2_i = d_n, du_n, b1_n, b2_n
-    dd[n - 1] = d_i
-    x1[n - 1] = b1_i
-    x2[n - 1] = b2_i
-    if d_i == 0.0:
-        regular = False
+    if elim:
+        dd[n - 1] = d_i
+        x1[n - 1] = b1_i
+        x2[n - 1] = b2_i
+        if d_i == 0.0:
+            regular = False
+    return pi_sum + pi_c, pi_abs, G, G_c, grad, mlam, ff, rmax, regular
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _eliminate(z: Any, n: int, m: Any, fp: Any, W: Any, s: int) -> bool:
+    """The forward elimination of slot ``s`` that :func:`_evaluate` left out (its point
+    looked converged); returns ``regular``."""
+    return _sequential(z, n, m, -fp[1] / fp[0], W, s, False, True)[8]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: Any, lower: Any,
+              fp: Any, disp: bool, has_shift: bool, has_res: bool, kinds: Any, params: Any,
+              factors: Any, knots: Any, coefs: Any, W: Any, s: int) -> tuple:
+    """Residual ``r`` (scaled), ``R``, the Jacobian diagonal into slot ``s`` of the work array
+    ``W`` (and ``φ, φ', φ''`` into its energy rows); returns ``(merit, G, |r|², max|r|, finite,
+    merit scale, regular, eliminated)``. The sums that cancel (Π, ``G``) are compensated
+    (Neumaier).
+
+    Two passes: the pointwise terms (no loop-carried dependency, so the divisions pipeline),
+    then, in node order (:func:`_sequential`), the sums and the forward elimination of the
+    Newton system ``A x₁ = −R``, ``A x₂ = m`` (``A`` = ``diag`` with off-diagonals ``−κ/h``;
+    LAPACK dgtsv's Gaussian elimination with partial pivoting, operation for operation, the
+    running row held in registers) into the slot's ``dl, dd, du, x1, x2`` rows, for
+    :func:`_direction` to finish: the elimination's dependency chain runs beside the sums
+    instead of after them. When every node's residual is already within the tolerance
+    ``fp[7]`` (the last point of a converging solve: one evaluation in three) the
+    elimination is left out (``eliminated`` False; :func:`_eliminate` does it if a direction
+    is wanted after all, when the constraint's residual is not within it): its chain is
+    most of this pass. ``regular`` is False when elimination met a zero pivot (dgtsv's
+    singular exit)."""
+    h, kappa, eta, dt, p_f, w, p_scale = fp[0], fp[1], fp[2], fp[3], fp[4], fp[5], fp[6]
+    tol = fp[7]
+    cval = fp[10]
+    off = -kappa / h
+    o = NROWS * s
+    r, R, diag = W[o + ROW_R], W[o + ROW_RR], W[o + ROW_DIAG]
+    e0, e1, e2 = W[ROW_E0], W[ROW_E1], W[ROW_E2]
+    dfr, mpi = W[ROW_T1], W[ROW_T2]
+    P = z[n] if disp else cval
+    energy_arrays(z, n, kinds, params, factors, knots, coefs, e0, e1, e2)
+    # pointwise (no loop-carried dependency): differences, then residual and Jacobian diagonal
+    for i in range(n - 1):
+        dfr[i] = (z[i + 1] - z[i]) / h
+    for i in range(n):
+        x = z[i]
+        pi, sg, ds = stress_point(x, e0[i], e1[i], e2[i], lam_n[i], shift[i], lam_s[i],
+                                  lower[i], eta, dt, p_f, w, has_shift, has_res)
+        if i == 0:
+            lap = -dfr[0] if n > 1 else 0.0
+        elif i == n - 1:
+            lap = 0.0 + dfr[i - 1]
+        else:
+            lap = -dfr[i] + dfr[i - 1]
+        Ri = m[i] * (sg + P) + kappa * lap
+        R[i] = Ri
+        r[i] = Ri / (m[i] * p_scale)
+        diag[i] = m[i] * ds + kd[i]
+        mpi[i] = m[i] * pi
+    above = 0
+    for i in range(n):  # branch-free (vectorises); NaN counts as above
+        above += 0 if abs(r[i]) <= tol else 1
+    elim = above > 0
+    if elim:
+        pi_sum, pi_abs, G, G_c, grad, mlam, ff, rmax, regular = _sequential(
+            z, n, m, off, W, s, True, True)
+    else:
+        pi_sum, pi_abs, G, G_c, grad, mlam, ff, rmax, regular = _sequential(
+            z, n, m, off, W, s, True, False)
     gradE = kappa * (0.5 * grad / h)
-    merit = (pi_sum + pi_c) + gradE
+    merit = pi_sum + gradE
     scale = pi_abs + gradE
     if disp:
         G = (G - cval) + G_c
@@ -186,7 +228,7 @@ def _evaluate(z: Any, n: int, m: Any, kd: Any, lam_n: Any, shift: Any, lam_s: An
     if not a <= rmax:
         rmax = a
     finite = math.isfinite(ff) and math.isfinite(merit)
-    return merit, G, ff, rmax, finite, scale, regular
+    return merit, G, ff, rmax, finite, scale, regular, elim
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -291,9 +333,9 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
     if not _admissible(z, n, lo, hi):
         out[:] = z
         return 1, 0, math.inf
-    merit, G, f, rmax, fin, scale, reg = _evaluate(z, n, m, kd, lam_n, shift, lam_s, lower, fp,
-                                                   disp, has_shift, has_res, kinds, params,
-                                                   factors, knots, coefs, W, cur)
+    merit, G, f, rmax, fin, scale, reg, el = _evaluate(z, n, m, kd, lam_n, shift, lam_s, lower,
+                                                       fp, disp, has_shift, has_res, kinds,
+                                                       params, factors, knots, coefs, W, cur)
     if not fin:
         out[:] = z
         return 2, 0, math.inf
@@ -301,6 +343,9 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
         if rmax <= tol:
             out[:] = z
             return 0, it - 1, rmax
+        if not el:  # (its nodes were within the tolerance, the constraint was not)
+            reg = _eliminate(z, n, m, fp, W, cur)
+            el = True
         ok, s0, mdz = _direction(n, m, G, disp, reg, W, cur, dz)
         if not ok:
             out[:] = z
@@ -314,7 +359,7 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
             alpha = 1.0
             while alpha >= 2.0**-14:
                 if _move(trial, z, alpha, dz, n, lo, hi):
-                    mt, Gt, ft, rmt, fint, sct, regt = _evaluate(
+                    mt, Gt, ft, rmt, fint, sct, regt, elt = _evaluate(
                         trial, n, m, kd, lam_n, shift, lam_s, lower, fp, disp, has_shift,
                         has_res, kinds, params, factors, knots, coefs, W, tri)
                     if math.isfinite(mt) and mt <= merit + 1e-4 * alpha * s0 and fint:
@@ -326,7 +371,7 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
             while True:
                 ok = False
                 if _move(trial, z, alpha, dz, n, lo, hi):
-                    mt, Gt, ft, rmt, fint, sct, regt = _evaluate(
+                    mt, Gt, ft, rmt, fint, sct, regt, elt = _evaluate(
                         trial, n, m, kd, lam_n, shift, lam_s, lower, fp, disp, has_shift,
                         has_res, kinds, params, factors, knots, coefs, W, tri)
                     if math.isfinite(ft):
@@ -334,18 +379,22 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
                             ok = True
                         elif alpha == 1.0:
                             # watchdog: accept a full step if one more full step lowers |r|
+                            if not elt:
+                                regt = _eliminate(trial, n, m, fp, W, tri)
+                                elt = True
                             okd, _, _ = _direction(n, m, Gt, disp, regt, W, tri, dz2)
                             if okd:
                                 trial2 = W[NROWS * wd + ROW_PT]
                                 if _move(trial2, trial, 1.0, dz2, n, lo, hi):
-                                    m2, G2, f2, rm2, fin2, sc2, reg2 = _evaluate(
+                                    m2, G2, f2, rm2, fin2, sc2, reg2, el2 = _evaluate(
                                         trial2, n, m, kd, lam_n, shift, lam_s, lower, fp,
                                         disp, has_shift, has_res, kinds, params, factors,
                                         knots, coefs, W, wd)
                                     if math.isfinite(f2) and f2 <= (1.0 - 1e-4) * f:
                                         tri, wd = wd, tri
                                         trial = trial2
-                                        mt, Gt, ft, rmt, sct, regt = m2, G2, f2, rm2, sc2, reg2
+                                        mt, Gt, ft, rmt, sct, regt, elt = (m2, G2, f2, rm2,
+                                                                           sc2, reg2, el2)
                                         ok = True
                 if ok:
                     break
@@ -355,7 +404,7 @@ def frictionless_newton(z0: Any, out: Any, m: Any, kd: Any, lam_n: Any, shift: A
                     return 4, it, rmax
         cur, tri = tri, cur
         z = trial
-        merit, G, f, rmax, scale, reg = mt, Gt, ft, rmt, sct, regt
+        merit, G, f, rmax, scale, reg, el = mt, Gt, ft, rmt, sct, regt, elt
     out[:] = z
     return (0 if rmax <= tol else 5), max_iter, rmax
 
