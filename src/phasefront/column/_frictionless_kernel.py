@@ -448,15 +448,16 @@ def fused_step(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
         if attempt == 1:
             if code == 0 or not moved:
                 break
+        acc = 0.0
+        msum = 0.0
         for i in range(n):
-            z0[i] = start[i] if attempt == 0 else lam_n[i]
+            x = start[i] if attempt == 0 else lam_n[i]
+            z0[i] = x
+            if disp:
+                acc += m[i] * (1.0 - x)
+                msum += m[i]
         z0[n] = P_n if disp else cval
         if disp:  # project onto the constraint, as the numpy path
-            acc = 0.0
-            msum = 0.0
-            for i in range(n):
-                acc += m[i] * (1.0 - z0[i])
-                msum += m[i]
             shift_c = (acc - cval) / msum
             for i in range(n):
                 z0[i] += shift_c

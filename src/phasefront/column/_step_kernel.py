@@ -280,34 +280,33 @@ def step_setup(lam_n: Any, lam_prev: Any, has_prev: bool, dt_n: float, dt: float
     floor = 64.0 * 2.220446049250313e-16 * (eta / dt_eff + 4.0 * kappa / h**two)
     tol = max(ntol, floor / p_scale)
     guess = np.empty(n)
-    moved = False
-    for i in range(n):
-        guess[i] = lam_n[i]
-    if disp:
-        for i in range(n):
-            guess[i] = lam_n[i] - (cval - d_n) / L
-        moved = True
+    moved = True
     nlev = 0
     g0 = g1 = g2 = g3 = 0.0
+    # one pass each (the extrapolations replace the uniform compaction of a first step)
     if dt_n2 > 0.0 and dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3: the cubic (four states)
         g0, g1, g2, g3 = cubic_extrapolation(dt, dt_n, dt_n1, dt_n2)
         for i in range(n):
             guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i] + g3 * lam_prev3[i]
-        moved = True
         nlev = 4
     elif dt_n1 > 0.0 and dt_n > 0 and has_prev:  # BDF3's second step: the quadratic
         g0, g1, g2 = quadratic_extrapolation(dt, dt_n, dt_n1)
         for i in range(n):
             guess[i] = g0 * lam_n[i] + g1 * lam_prev[i] + g2 * lam_prev2[i]
-        moved = True
         nlev = 3
     elif dt_n > 0 and has_prev:
         w = dt / dt_n
         for i in range(n):
             guess[i] = lam_n[i] + w * (lam_n[i] - lam_prev[i])
-        moved = True
         nlev = 2
         g0, g1 = 1.0 + w, -w
+    elif disp:
+        for i in range(n):
+            guess[i] = lam_n[i] - (cval - d_n) / L
+    else:
+        moved = False
+        for i in range(n):
+            guess[i] = lam_n[i]
     alt = guess
     applied = False
     a_lo = a_hi = 0
@@ -350,14 +349,13 @@ def advance(lam: Any, lam_n: Any, lam_star: Any, dt_eff: float, m: Any, h: float
     resist = 0.0
     wall = 0.0
     finite = True
-    if uniform:
-        u[0] = d
-        acc = 0.0
-        for i in range(1, n):
-            acc += 0.5 * h * ((lam[i] - 1.0) + (lam[i - 1] - 1.0))
-            u[i] = d + acc
+    acc = 0.0
     for i in range(n):
         x = lam[i]
+        if uniform:  # u in the same pass
+            if i > 0:
+                acc += 0.5 * h * ((x - 1.0) + (lam[i - 1] - 1.0))
+            u[i] = d + acc if i > 0 else d
         visc += m[i] * (eta * (x - lam_star[i]) / dt_eff * (x - lam_n[i]))
         if has_res:
             r = p_f * clip_between_point((lam_s[i] - x) / w, lower[i])[1]
@@ -403,6 +401,9 @@ def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, 
     comp = 0.0  # Neumaier compensation of ∫λ (the mass error is a difference of it)
     lmin = np.inf
     lmax = -np.inf
+    starts = 1 if has_mx and lam[0] < level else 0  # H domains, first exit from H (ram on)
+    exit_i = -1
+    length = 0.0  # h_fraction: length where the P1 interpolant is below the level
     for i in range(n):
         x = lam[i]
         e = e0[i] - shift[i] * (x - 1.0) if has_shift else e0[i]
@@ -418,6 +419,21 @@ def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, 
         lmax = max(lmax, x)
         if i < n - 1:
             grad += (lam[i + 1] - x) ** 2
+            if has_mx:  # the front's crossings and the H length, in the same pass
+                a = x < level
+                b = lam[i + 1] < level
+                if b and not a:
+                    starts += 1
+                if a and not b and exit_i < 0:
+                    exit_i = i
+                da = x - level
+                db = lam[i + 1] - level
+                he = X[i + 1] - X[i]
+                if da < 0 and db < 0:
+                    length += he
+                elif (da < 0) != (db < 0):
+                    tt = da / (da - db)
+                    length += (tt if da < 0 else 1.0 - tt) * he
     out[4] = stored + kappa * (0.5 * grad / h)
     out[5] = integral + comp
     out[6] = lmin
@@ -425,16 +441,6 @@ def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, 
     out[0] = out[1] = out[2] = out[3] = 0.0
     if not has_mx:
         return
-    # front_crossings: H domains, first exit from H counted from the ram
-    starts = 1 if lam[0] < level else 0
-    exit_i = -1
-    for i in range(n - 1):
-        a = lam[i] < level
-        b = lam[i + 1] < level
-        if b and not a:
-            starts += 1
-        if a and not b and exit_i < 0:
-            exit_i = i
     out[1] = starts
     Xf = 0.0
     if lam[0] < level:
@@ -445,17 +451,6 @@ def diagnostics_from(lam: Any, e0: Any, X: Any, m: Any, h: float, level: float, 
             t = (level - lam[i]) / (lam[i + 1] - lam[i])
             Xf = X[i] + t * (X[i + 1] - X[i])
     out[0] = Xf
-    # h_fraction: length where the P1 interpolant is below the level
-    length = 0.0
-    for i in range(n - 1):
-        a = lam[i] - level
-        b = lam[i + 1] - level
-        he = X[i + 1] - X[i]
-        if a < 0 and b < 0:
-            length += he
-        elif (a < 0) != (b < 0):
-            t = a / (a - b)
-            length += (t if a < 0 else 1.0 - t) * he
     out[3] = length
     # x_f = ∫_0^{X_f} λ dX (np.interp of the trapezoidal cumulative integral)
     if Xf > 0.0:
