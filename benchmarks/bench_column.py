@@ -322,16 +322,20 @@ def profile_phasefront(P: ColumnProblem, elements: int, rtol: float, top: int = 
 
 # --------------------------------------------------------------------------- scaling
 def scaling_child(n: int, steps: int) -> dict[str, Any]:
-    """One short run at ``n`` elements (called in a subprocess): per-iteration costs, RSS."""
+    """One short run at ``n`` elements (called in a subprocess; up to 10⁴ elements the median
+    of 3 runs in it, the machine being noisy): per-iteration costs, RSS."""
     P = quartic_scene()
     sc = scene_from_problem(P, n, 1e-4, max_steps=steps)
     with common.quiet():  # warm-up: load the compiled kernels from numba's cache
         pf.run(scene_from_problem(P, 50, 1e-4, max_steps=3), progress=False)
-        cpu0 = time.process_time()
-        r = pf.run(sc, progress=False)
-        cpu = time.process_time() - cpu0
+        # the same run 3 times up to 10⁴ elements (a few ms each), the median's figures
+        runs = []
+        for _ in range(3 if n <= 10_000 else 1):
+            cpu0 = time.process_time()
+            r = pf.run(sc, progress=False)
+            runs.append((r.profile.get("step", math.nan), time.process_time() - cpu0, r))
+        step_time, cpu, r = sorted(runs, key=lambda v: v[0])[len(runs) // 2]
     it = max(r.stats["newton_iterations"], 1)
-    step_time = r.profile.get("step", math.nan)
     return {"n": n, "steps": r.stats["accepted"] + r.stats["rejected"] + r.stats["failures"],
             "accepted": r.stats["accepted"], "newton": it, "step_time": step_time,
             "per_iteration": step_time / it,

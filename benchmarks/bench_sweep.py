@@ -81,9 +81,12 @@ def paper_sweep(points: int) -> None:
     n = len(res)
     ok = sum(r.completed for r in res)
     own = sum(r.runtime for r in res)
+    tail = ("" if n >= 1000 else f"; extrapolated to 1000 points: {wall / n * 1000:.0f} s (this "
+            "counts the workers' first runs, ~1.2 s of imports and kernel loading each, "
+            f"{1000 // n} times)")
     print(f"paper_cell_column.toml sweep: {n} points ({n_mu} friction × {n_v} speeds), 2 workers:"
           f" {wall:.1f} s (+ {t_up:.1f} s start-up), {ok}/{n} completed, mean run "
-          f"{own / n:.3f} s; extrapolated to 1000 points: {wall / n * 1000:.0f} s")
+          f"{own / n:.3f} s, {sum(r.runtime for r in res[:2]) / 2:.2f} s for the first two{tail}")
 
 
 def main() -> None:

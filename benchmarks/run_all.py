@@ -215,7 +215,10 @@ def main(argv: list[str] | None = None) -> int:
                                          ["--elements", "40" if args.quick else "100"])
     status["bench_sweep.py"] = _run("bench_sweep.py", ["--points", "4"] if args.quick else [])
     if not args.quick:
-        status["bench_sweep.py --paper"] = _run("bench_sweep.py", ["--paper", "100"])
+        # issue 13's target as stated: 1000 points of the demo scene on 2 workers (~2 min; a
+        # shorter sweep extrapolated counts each worker's start, ~1.2 s of imports and kernel
+        # loading, once per 100 points instead of once)
+        status["bench_sweep.py --paper"] = _run("bench_sweep.py", ["--paper", "1000"])
     status["bench_stress.py"] = _run("bench_stress.py", q)
     status["bench_stress_plane.py"] = _run("bench_stress_plane.py",
                                            ["--reduced"] if args.quick else [])
