@@ -148,18 +148,23 @@ def sweep_points(base_scene: Scene, grid: Mapping[str, Sequence[Any]]) -> list[t
         (checks against the energy's Maxwell data, such as the stroke).
     """
     from . import scenes
+    from .common_tangent.cache import memo
 
     checked = _check_grid(base_scene, grid)
     keys = list(checked)
     preflight = getattr(scenes, "validate_physics", None)
     points = []
-    for combo in itertools.product(*checked.values()):
-        values = dict(zip(keys, combo))
-        scene = base_scene.replace(values) if values else base_scene
-        scene.to_dict()  # it must be writable: workers receive TOML text
-        if preflight is not None:
-            preflight(scene)
-        points.append((values, scene))
+    # one Maxwell construction per distinct energy, not two per point (the checks need it;
+    # a built-in energy is found again by its parameters: a 1000-point sweep over friction
+    # and speed spent 24 s here, before any run started)
+    with memo():
+        for combo in itertools.product(*checked.values()):
+            values = dict(zip(keys, combo))
+            scene = base_scene.replace(values) if values else base_scene
+            scene.to_dict()  # it must be writable: workers receive TOML text
+            if preflight is not None:
+                preflight(scene)
+            points.append((values, scene))
     return points
 
 

@@ -77,6 +77,30 @@ def test_points_follow_itertools_product_order() -> None:
         assert (scene.walls.friction, scene.ram.velocity, scene.material.energy.p_f) == combo
 
 
+def test_points_construct_each_energy_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The physics checks of a grid over other keys construct the energy's Maxwell data once,
+    not twice per point (a 1000-point sweep of the demo scene spent 24 s there); a grid over
+    an energy parameter once per value."""
+    from phasefront.common_tangent import construct
+
+    calls = []
+    real = construct.maxwell_all
+
+    def counting(*args: Any, **kw: Any) -> Any:
+        calls.append(args[0])
+        return real(*args, **kw)
+
+    monkeypatch.setattr(construct, "maxwell_all", counting)
+    # parameters no earlier test used, so no construction is already kept
+    base = tiny_scene().replace({"material.energy": Quartic(k=1.0, l1=0.8123457, l2=1.0,
+                                                            m=-0.05)})
+    pts = sweep_points(base, {"walls.friction": [0.0, 0.1, 0.2], "ram.velocity": [1e-4, 2e-4]})
+    assert len(pts) == 6 and len(calls) == 1
+    calls.clear()
+    sweep_points(base, {"material.energy.m": [-0.0512345, -0.0612345]})
+    assert len(calls) == 2
+
+
 def test_sweep_results_in_grid_order_with_their_scenes(serial: tuple[SweepResults, Path]) -> None:
     results, _ = serial
     assert isinstance(results, list) and len(results) == 4
