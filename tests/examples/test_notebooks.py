@@ -49,7 +49,9 @@ def test_notebook_executes(name: str, kernel: str, tmp_path: Path) -> None:
     from nbclient import NotebookClient
 
     nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
-    client = NotebookClient(nb, kernel_name=kernel, timeout=120,
+    # per cell: the first column run compiles the numba kernels when their cache is empty (a
+    # fresh clone), measured 93–127 s alone on the project's 2-core machines
+    client = NotebookClient(nb, kernel_name=kernel, timeout=600,
                             resources={"metadata": {"path": str(tmp_path)}})
     client.execute()
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
