@@ -91,22 +91,23 @@ def test_compiled_run_equals_numpy(name: str) -> None:
     scales = {"energy_residual": peak("ram_work", "stored_energy"),
               "error_estimate": peak("lam_max"),
               "front_speed": peak("front_reference") / float(np.min(h["dt"][1:]))}
-    if SCENES[name].get("numerics", {}).get("scheme") == "bdf3":
-        # BDF3's step comes from Milne's estimate on the cubic extrapolation, whose weights
-        # (4, −6, 4, −1 at constant steps, Σ|k| = 15; BDF2's quadratic: 3, −3, 1) amplify the
-        # ulp-level λ differences of the two paths (measured: one step from the same state
-        # gives λ within 1 ulp and the same estimate; over plateau_bdf3 the dt column differs
-        # by 3.3e-12 of its largest value): dt is compared on 15 × its scale
-        scales["dt"] = 15.0 * peak("dt")
-    if SCENES[name].get("walls", {}).get("friction", 0.0) > 0.0:
-        # With wall friction the numpy path's Newton direction is LAPACK's banded solve
-        # (scipy's solve_banded → dgbsv) from the installed OpenBLAS, whose kernels are chosen
-        # by the CPU; the compiled elimination repeats the operations of the generic ones.
-        # Measured on an AVX-512 Xeon (OpenBLAS's SkylakeX kernels), same steps and
-        # iterations: dt differs by 3.7e-12 of its largest value (paper_column_no_resistance;
-        # 7.1e-13 with OPENBLAS_CORETYPE=Haswell forcing the AVX2 kernels, as on the AMD
-        # hosts where 1e-12 held), every other column within 1e-12. The step controller turns
-        # the direction's rounding into dt as Milne's estimate does above: dt on 15 × its scale
+    scene = SCENES[name]
+    bdf3 = scene.get("numerics", {}).get("scheme") == "bdf3"
+    wall_friction = scene.get("walls", {}).get("friction", 0.0) > 0.0
+    if bdf3 or wall_friction:
+        # dt is compared on 15 × its scale where the step controller amplifies rounding:
+        # - BDF3's step comes from Milne's estimate on the cubic extrapolation, whose weights
+        #   (4, −6, 4, −1 at constant steps, Σ|k| = 15; BDF2's quadratic: 3, −3, 1) amplify
+        #   the ulp-level λ differences of the two paths (measured: one step from the same
+        #   state gives λ within 1 ulp and the same estimate; over plateau_bdf3 the dt column
+        #   differs by 3.3e-12 of its largest value);
+        # - with wall friction the numpy path's Newton direction is LAPACK's banded solve
+        #   (scipy's solve_banded → dgbsv) from the installed OpenBLAS, whose kernels are
+        #   chosen by the CPU; the compiled elimination repeats the operations of the generic
+        #   ones. Measured on an AVX-512 Xeon (OpenBLAS's SkylakeX kernels), same steps and
+        #   iterations: dt differs by 3.7e-12 of its largest value (paper_column_no_resistance;
+        #   7.1e-13 with OPENBLAS_CORETYPE=Haswell forcing the AVX2 kernels, as on the AMD
+        #   hosts where 1e-12 held), every other column within 1e-12.
         scales["dt"] = 15.0 * peak("dt")
     for key in h:
         x, y = h[key], b.history[key]
